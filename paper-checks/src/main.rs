@@ -1,0 +1,3 @@
+fn main() {
+    println!("no paper check exists yet");
+}

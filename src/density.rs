@@ -1,0 +1,276 @@
+//! Density summation with the smoothing length set from the density.
+//!
+//! ρ_i = Σ_j m_j W(r_ij, h_i) (self term included) and, in [`HMode::Adaptive`],
+//! h_i = η (m_i / ρ_i)^{1/D} solved together with the sum by a safeguarded Newton iteration on
+//! F(h) = ρ(h) − m_i (η/h)^D, to |Δh| ≤ tol · h. No grad-h terms are used by the schemes built
+//! on it (a stated choice: standard SPH here is the classic Eq. 10 form of the paper).
+//! Each particle is solved independently (gather form), in parallel with rayon; the result does
+//! not depend on the number of threads.
+
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::eos::IdealGas;
+use crate::error::{Error, Quantity, Result};
+use crate::kernel::Kernel;
+use crate::neighbours::{Neighbours, Reach, unpack};
+use crate::particles::Particles;
+use crate::real::Real;
+
+/// How smoothing lengths are set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HMode {
+    /// Keep the particles' h.
+    Fixed,
+    /// h_i = η (m_i/ρ_i)^{1/D}, iterated to |Δh|/h ≤ `tol` within `max_iter` Newton steps.
+    Adaptive { eta: f64, tol: f64, max_iter: u32 },
+}
+
+impl HMode {
+    /// Adaptive h with η and the default tolerance (1e-6 relative in f64, 1e-4 in f32; use
+    /// [`HMode::Adaptive`] directly for another value).
+    pub fn adaptive<T: Real>(eta: f64) -> Self {
+        let tol = if T::eps().to_f64() < 1e-10 {
+            1e-6
+        } else {
+            1e-4
+        };
+        HMode::Adaptive {
+            eta,
+            tol,
+            max_iter: 50,
+        }
+    }
+}
+
+/// Search margin: the gather list is built with this factor on h so that h can grow a little
+/// inside one build.
+const MARGIN: f64 = 1.3;
+
+/// Computes ρ, P and c of every particle (and h in adaptive mode). Reuses `nb` for the gather
+/// lists.
+pub fn compute_density<T: Real, const D: usize, K: Kernel<T>>(
+    kernel: &K,
+    eos: &IdealGas<T>,
+    domain: &Domain<T, D>,
+    particles: &mut Particles<T, D>,
+    nb: &mut Neighbours<T, D>,
+    mode: HMode,
+) -> Result<()> {
+    let support = kernel.support();
+    match mode {
+        HMode::Fixed => {
+            nb.build(domain, &particles.x, &particles.h, support, Reach::Gather)?;
+            let (x, m, h) = (&particles.x, &particles.m, &particles.h);
+            let nbr = &*nb;
+            particles
+                .rho
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, rho)| {
+                    *rho = density_sum(kernel, nbr, x, m, i, h[i]).0;
+                });
+        }
+        HMode::Adaptive { eta, tol, max_iter } => {
+            if !(eta.is_finite() && eta > 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: "eta",
+                    value: eta,
+                    reason: "must be finite and positive",
+                });
+            }
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: "tol",
+                    value: tol,
+                    reason: "must be finite and positive",
+                });
+            }
+            let margin = T::c(MARGIN);
+            // A few rounds: a particle whose h wants to leave the searched range is clamped and
+            // the lists are rebuilt around the larger h.
+            for round in 0..8 {
+                nb.build(
+                    domain,
+                    &particles.x,
+                    &particles.h,
+                    support * margin,
+                    Reach::Gather,
+                )?;
+                let (x, m) = (&particles.x, &particles.m);
+                let nbr = &*nb;
+                let results: Vec<Result<(T, T, bool)>> = particles
+                    .h
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, &h0)| {
+                        solve_h(
+                            kernel,
+                            nbr,
+                            x,
+                            m,
+                            i,
+                            h0,
+                            h0 * margin,
+                            T::c(eta),
+                            T::c(tol),
+                            max_iter,
+                        )
+                    })
+                    .collect();
+                let mut grow = false;
+                for (i, r) in results.into_iter().enumerate() {
+                    let (h, rho, clamped) = r?;
+                    particles.h[i] = h;
+                    particles.rho[i] = rho;
+                    grow |= clamped;
+                }
+                if !grow {
+                    break;
+                }
+                if round == 7 {
+                    let i = particles
+                        .h
+                        .iter()
+                        .enumerate()
+                        .max_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))
+                        .map(|(i, _)| i)
+                        .unwrap_or(0);
+                    return Err(Error::SmoothingLengthIteration {
+                        index: i,
+                        iterations: max_iter,
+                        h: particles.h[i].to_f64(),
+                        when: None,
+                    });
+                }
+            }
+        }
+    }
+    update_thermo(eos, particles)
+}
+
+/// Sets P and c from ρ and u; fails on a non-positive or non-finite density or pressure.
+pub fn update_thermo<T: Real, const D: usize>(
+    eos: &IdealGas<T>,
+    particles: &mut Particles<T, D>,
+) -> Result<()> {
+    for i in 0..particles.len() {
+        let rho = particles.rho[i];
+        if !(rho > T::zero()) || !rho.to_f64().is_finite() {
+            return Err(Error::Unphysical {
+                index: i,
+                quantity: Quantity::Density,
+                value: rho.to_f64(),
+                when: None,
+            });
+        }
+        let p = eos.pressure(rho, particles.u[i]);
+        if !(p > T::zero()) || !p.to_f64().is_finite() {
+            return Err(Error::Unphysical {
+                index: i,
+                quantity: Quantity::Pressure,
+                value: p.to_f64(),
+                when: None,
+            });
+        }
+        particles.p[i] = p;
+        particles.c[i] = eos.sound_speed(rho, p);
+    }
+    Ok(())
+}
+
+/// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included).
+#[inline]
+fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
+    kernel: &K,
+    nb: &Neighbours<T, D>,
+    x: &[SVector<T, D>],
+    m: &[T],
+    i: usize,
+    h: T,
+) -> (T, T) {
+    let mut rho = m[i] * kernel.w::<D>(T::zero(), h);
+    let mut drho = m[i] * kernel.dw_dh::<D>(T::zero(), h);
+    let images = nb.images();
+    for &e in nb.of(i) {
+        let (j, img) = unpack(e);
+        let r = (x[i] - images[img].point(&x[j])).norm();
+        rho += m[j] * kernel.w::<D>(r, h);
+        drho += m[j] * kernel.dw_dh::<D>(r, h);
+    }
+    (rho, drho)
+}
+
+/// Safeguarded Newton iteration for h_i. Returns (h, ρ, clamped): `clamped` when the solution
+/// lies beyond `h_cap`, the largest h the current list can serve.
+#[allow(clippy::too_many_arguments)]
+fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
+    kernel: &K,
+    nb: &Neighbours<T, D>,
+    x: &[SVector<T, D>],
+    m: &[T],
+    i: usize,
+    h0: T,
+    h_cap: T,
+    eta: T,
+    tol: T,
+    max_iter: u32,
+) -> Result<(T, T, bool)> {
+    let dim = T::c(D as f64);
+    let target = |h: T| m[i] * (eta / h).powi(D as i32);
+    let mut h = h0.min(h_cap);
+    // Bracket: F(lo) < 0 <= F(hi) once `hi_known`.
+    let mut lo = T::zero();
+    let mut hi = h_cap;
+    let mut hi_known = false;
+    for _ in 0..max_iter {
+        let (rho, drho) = density_sum(kernel, nb, x, m, i, h);
+        let t = target(h);
+        let f = rho - t;
+        if f < T::zero() {
+            lo = h;
+            if h >= h_cap {
+                // The solution lies beyond the searched range.
+                return Ok((h_cap, rho, true));
+            }
+        } else {
+            hi = h;
+            hi_known = true;
+        }
+        let df = drho + dim * t / h;
+        if df > T::zero() {
+            let newton = h - f / df;
+            if (newton - h).abs() <= tol * h && newton <= h_cap {
+                let (rho, _) = density_sum(kernel, nb, x, m, i, newton);
+                return Ok((newton, rho, false));
+            }
+        }
+        // Safeguarded step: Newton within a factor 1.5 and inside the bracket, else bisection
+        // (or growth towards the cap while no upper bound is known).
+        let mut next = if df > T::zero() {
+            h - f / df
+        } else {
+            h * T::c(1.2)
+        };
+        next = next.min(h * T::c(1.5)).max(h * T::c(0.6));
+        if !(next > lo && next < hi) {
+            next = if hi_known {
+                (lo + hi) * T::c(0.5)
+            } else {
+                (h * T::c(1.5)).min(h_cap)
+            };
+        }
+        if hi_known && (hi - lo) <= tol * lo {
+            let (rho, _) = density_sum(kernel, nb, x, m, i, next);
+            return Ok((next, rho, false));
+        }
+        h = next.min(h_cap);
+    }
+    Err(Error::SmoothingLengthIteration {
+        index: i,
+        iterations: max_iter,
+        h: h.to_f64(),
+        when: None,
+    })
+}

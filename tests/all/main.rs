@@ -1,0 +1,6 @@
+//! The integration tests of gsph, one binary split into modules.
+
+mod common;
+mod density;
+mod neighbours;
+mod validation;

@@ -1,0 +1,133 @@
+//! Cell-grid neighbour lists against the brute-force reference.
+
+use gsph::nalgebra::SVector;
+use gsph::neighbours::{Neighbours, Reach, brute_force, unpack};
+use gsph::{Boundary, Domain};
+use quickcheck::{QuickCheck, TestResult};
+
+use crate::common::Rng;
+
+const KINDS: [Boundary; 3] = [Boundary::Periodic, Boundary::Mirror, Boundary::Open];
+
+/// Random particles in a box with random per-axis boundaries and per-particle h varying by a
+/// factor of 3; the grid lists must equal the brute-force lists exactly (as sets).
+fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
+    let mut rng = Rng(seed);
+    let bc: [Boundary; D] = std::array::from_fn(|_| KINDS[(rng.next_u64() % 3) as usize]);
+    let lo = SVector::<f64, D>::from_fn(|_, _| rng.range(-1.0, 0.0));
+    let hi = lo + SVector::<f64, D>::from_fn(|_, _| rng.range(1.5, 3.0));
+    let domain = Domain::new(lo, hi, bc).unwrap();
+    let x: Vec<SVector<f64, D>> = (0..n)
+        .map(|_| SVector::from_fn(|a, _| rng.range(lo[a], hi[a])))
+        .collect();
+    let kappa = 2.0;
+    let h: Vec<f64> = (0..n).map(|_| rng.range(0.1, 0.3)).collect();
+    let mut nb = Neighbours::new();
+    nb.build(&domain, &x, &h, kappa, reach).unwrap();
+    let reference = brute_force(&domain, &x, &h, kappa, reach);
+    for i in 0..n {
+        let mut got: Vec<(usize, usize)> = nb.of(i).iter().map(|&e| unpack(e)).collect();
+        got.sort();
+        if got != reference[i] {
+            return TestResult::error(format!(
+                "D={D} bc={bc:?} particle {i}: grid {got:?} != brute {:?}",
+                reference[i]
+            ));
+        }
+        // The stored image really is within reach.
+        for &e in nb.of(i) {
+            let (j, _) = unpack(e);
+            let r = (x[i] - nb.position(&x, e)).norm();
+            let hh = if reach == Reach::Gather {
+                h[i]
+            } else {
+                h[i].max(h[j])
+            };
+            if r >= kappa * hh {
+                return TestResult::error("entry beyond reach");
+            }
+        }
+    }
+    TestResult::passed()
+}
+
+fn run(f: fn(u64) -> TestResult) {
+    QuickCheck::new().tests(60).quickcheck(f);
+}
+
+#[test]
+fn grid_matches_brute_force_1d() {
+    run(|s| agrees::<1>(s, 40, Reach::Gather));
+    run(|s| agrees::<1>(s, 40, Reach::Symmetric));
+}
+
+#[test]
+fn grid_matches_brute_force_2d() {
+    run(|s| agrees::<2>(s, 150, Reach::Gather));
+    run(|s| agrees::<2>(s, 150, Reach::Symmetric));
+}
+
+#[test]
+fn grid_matches_brute_force_3d() {
+    run(|s| agrees::<3>(s, 300, Reach::Gather));
+    run(|s| agrees::<3>(s, 300, Reach::Symmetric));
+}
+
+/// Every boundary kind on every axis at once, explicitly (quickcheck's draws could miss one).
+#[test]
+fn every_uniform_boundary_kind() {
+    for (k, &b) in KINDS.iter().enumerate() {
+        let mut rng = Rng(k as u64 + 7);
+        let domain = Domain::<f64, 2>::uniform(SVector::zeros(), SVector::repeat(2.0), b).unwrap();
+        let x: Vec<_> = (0..200).map(|_| rng.vector::<2>(0.0, 2.0)).collect();
+        let h: Vec<f64> = (0..200).map(|_| rng.range(0.1, 0.25)).collect();
+        for reach in [Reach::Gather, Reach::Symmetric] {
+            let mut nb = Neighbours::new();
+            nb.build(&domain, &x, &h, 2.0, reach).unwrap();
+            let reference = brute_force(&domain, &x, &h, 2.0, reach);
+            let total: usize = reference.iter().map(Vec::len).sum();
+            assert_eq!(nb.total(), total, "{b:?} {reach:?}");
+            for i in 0..x.len() {
+                let mut got: Vec<_> = nb.of(i).iter().map(|&e| unpack(e)).collect();
+                got.sort();
+                assert_eq!(got, reference[i], "{b:?} {reach:?} particle {i}");
+            }
+        }
+    }
+}
+
+/// Symmetric lists are symmetric: j lists i (through the inverse image) whenever i lists j.
+#[test]
+fn symmetric_reach_is_symmetric() {
+    let mut rng = Rng(99);
+    let domain =
+        Domain::<f64, 2>::uniform(SVector::zeros(), SVector::repeat(2.0), Boundary::Periodic)
+            .unwrap();
+    let x: Vec<_> = (0..300).map(|_| rng.vector::<2>(0.0, 2.0)).collect();
+    let h: Vec<f64> = (0..300).map(|_| rng.range(0.05, 0.2)).collect();
+    let mut nb = Neighbours::new();
+    nb.build(&domain, &x, &h, 2.0, Reach::Symmetric).unwrap();
+    let count = |i: usize, j: usize| nb.of(i).iter().filter(|&&e| unpack(e).0 == j).count();
+    for i in 0..x.len() {
+        for &e in nb.of(i) {
+            let (j, _) = unpack(e);
+            assert_eq!(count(i, j), count(j, i), "pair ({i}, {j})");
+        }
+    }
+}
+
+#[test]
+fn too_small_periodic_box_is_rejected() {
+    let domain =
+        Domain::<f64, 1>::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic)
+            .unwrap();
+    let x = vec![SVector::repeat(0.5); 3];
+    let h = vec![0.3; 3];
+    let err = Neighbours::new()
+        .build(&domain, &x, &h, 2.0, Reach::Gather)
+        .unwrap_err();
+    assert!(
+        matches!(err, gsph::Error::DomainTooSmall { axis: 0, .. }),
+        "{err}"
+    );
+}
