@@ -1,17 +1,30 @@
+//! # gsph: smoothed particle hydrodynamics with plug-in schemes
+//!
+//! See the README for the scheme zoo and the paper checks.
+
 pub mod density;
+pub mod diagnostics;
 pub mod domain;
 pub mod eos;
 pub mod error;
+pub mod integrate;
+pub mod interpolant;
 pub mod kernel;
+pub mod limiter;
 pub mod neighbours;
 pub mod particles;
 pub mod real;
 pub mod riemann;
 pub mod scene;
+pub mod scheme;
+pub mod select;
+
+pub use nalgebra;
 
 pub use domain::{Boundary, Domain};
 pub use eos::IdealGas;
 pub use error::{Error, Quantity, Result};
-pub use nalgebra;
+pub use integrate::{RunConfig, Simulation, StepInfo};
 pub use particles::Particles;
 pub use real::Real;
+pub use scheme::{Derivatives, ForceScheme, Gsph, Order, StandardSph};

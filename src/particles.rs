@@ -8,7 +8,8 @@ use crate::real::Real;
 /// The particles of a run, one array per quantity.
 ///
 /// `x, v, m, u, h` are the state a user gives; `rho, p, c` are set by the density phase of a
-/// scheme, `a` and `du` (dv/dt and du/dt) by its force phase. `tag` is a free user label (e.g.
+/// scheme (the force phase writes into a separate [`crate::scheme::Derivatives`]). `tag` is a
+/// free user label (e.g.
 /// the layer a particle started in) that follows the particle when the storage is reordered.
 /// Scheme-specific per-particle fields (gradients, switches) live in the scheme's own workspace.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,8 +22,6 @@ pub struct Particles<T: Real, const D: usize> {
     pub rho: Vec<T>,
     pub p: Vec<T>,
     pub c: Vec<T>,
-    pub a: Vec<SVector<T, D>>,
-    pub du: Vec<T>,
     pub tag: Vec<u32>,
 }
 
@@ -106,8 +105,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
             rho: vec![T::zero(); n],
             p: vec![T::zero(); n],
             c: vec![T::zero(); n],
-            a: vec![SVector::zeros(); n],
-            du: vec![T::zero(); n],
             tag: vec![0; n],
         })
     }
@@ -133,10 +130,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
 
     /// Reorders every array by `order` (new index k holds old particle `order[k]`).
     pub fn permute(&mut self, order: &[u32]) {
-        fn apply<V: Copy>(v: &mut Vec<V>, order: &[u32]) {
-            let new: Vec<V> = order.iter().map(|&k| v[k as usize]).collect();
-            *v = new;
-        }
         apply(&mut self.x, order);
         apply(&mut self.v, order);
         apply(&mut self.m, order);
@@ -145,8 +138,6 @@ impl<T: Real, const D: usize> Particles<T, D> {
         apply(&mut self.rho, order);
         apply(&mut self.p, order);
         apply(&mut self.c, order);
-        apply(&mut self.a, order);
-        apply(&mut self.du, order);
         apply(&mut self.tag, order);
     }
 
@@ -167,9 +158,13 @@ impl<T: Real, const D: usize> Particles<T, D> {
             rho: s(&self.rho),
             p: s(&self.p),
             c: s(&self.c),
-            a: vv(&self.a),
-            du: s(&self.du),
             tag: self.tag.clone(),
         }
     }
+}
+
+/// Reorders `v` by `order` (new index k holds old element `order[k]`).
+pub fn apply<V: Copy>(v: &mut Vec<V>, order: &[u32]) {
+    let new: Vec<V> = order.iter().map(|&k| v[k as usize]).collect();
+    *v = new;
 }

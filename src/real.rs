@@ -8,7 +8,7 @@ use nalgebra::RealField;
 /// thread safety and two conversions used for literals and output. It deliberately does not also
 /// require `num_traits::Float`: both traits provide `sqrt` and calls would become ambiguous.
 pub trait Real:
-    RealField + Copy + Send + Sync + 'static + std::fmt::Debug + std::fmt::Display
+    RealField + Copy + Default + Send + Sync + 'static + std::fmt::Debug + std::fmt::Display
 {
     /// Converts an `f64` literal or parameter (rounding to the nearest value for `f32`).
     fn c(x: f64) -> Self;

@@ -1,108 +1,125 @@
-//! TEMPORARY stand-in until the kernel module lands.
-use crate::real::Real;
+//! Smoothing kernels.
+//!
+//! A kernel is written in terms of a dimensionless shape function `f` of `q = r/h`:
+//!
+//! ```text
+//! W(r, h) = σ_D f(q) / h^D,            q = r / h,          ∫ W dV = 1  (in D dimensions)
+//! ∂W/∂r   = σ_D f'(q) / h^(D+1)
+//! ∂W/∂h   = −σ_D [D f(q) + q f'(q)] / h^(D+1)              (at fixed r)
+//! ∇_i W(x_i − x_j, h) = (∂W/∂r) x_ij / r,                  x_ij = x_i − x_j,  r = |x_ij|
+//! ```
+//!
+//! Kernels provided (all shape functions are non-negative and non-increasing in `q`):
+//!
+//! | type            | support | shape                                          |
+//! |-----------------|---------|------------------------------------------------|
+//! | [`Gaussian`]    | 3 h     | exp(−q²), truncated, not renormalised          |
+//! | [`CubicSpline`] | 2 h     | Monaghan & Lattanzio (1985) M4 B-spline        |
+//! | [`WendlandC2`]  | 2 h     | Wendland C², Dehnen & Aly (2012) with q/2      |
+//! | [`WendlandC4`]  | 2 h     | Wendland C⁴, Dehnen & Aly (2012) with q/2      |
+//!
+//! # Dimension-dependent shapes
+//!
+//! Wendland functions of a given smoothness are different polynomials in 1-D and in 2/3-D
+//! (e.g. C²: (1−q/2)³(1+3q/2) in 1-D, (1−q/2)⁴(1+2q) in 2-D and 3-D). The shape methods
+//! [`Kernel::f`], [`Kernel::df`] and [`Kernel::f_df`] therefore take the dimension `dim`
+//! alongside `q`, exactly as [`Kernel::sigma`] does; kernels whose shape is the same in all
+//! dimensions ignore it. The provided methods ([`Kernel::w`], …) pass their const parameter
+//! `D`, so after inlining every `match dim` is resolved at compile time and the hot path has no
+//! dimension branch. Calling with `D` outside 1..=3 is a compile-time error.
+
+mod cubic_spline;
+mod gaussian;
+mod wendland;
+
+pub use cubic_spline::CubicSpline;
+pub use gaussian::Gaussian;
+pub use wendland::{WendlandC2, WendlandC4};
+
+use crate::Real;
 use nalgebra::SVector;
-pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
-    fn name(&self) -> &'static str;
-    fn support(&self) -> T;
-    fn sigma(&self, dim: usize) -> T;
-    fn f(&self, q: T) -> T;
-    fn df(&self, q: T) -> T;
-    #[inline]
-    fn f_df(&self, q: T) -> (T, T) {
-        (self.f(q), self.df(q))
+
+/// `x^D` by multiplications (D = 1, 2, 3; folded at compile time).
+#[inline(always)]
+fn pow_d<T: Real, const D: usize>(x: T) -> T {
+    match D {
+        1 => x,
+        2 => x * x,
+        3 => x * x * x,
+        _ => x.powi(D as i32),
     }
+}
+
+/// A smoothing kernel W(r, h) = σ_D f(q) / h^D, q = r/h, normalised ∫W dV = 1 in D dimensions.
+///
+/// Implementors supply `support`, `sigma`, `f`, `df` (and `f_df` where computing both together
+/// saves work); the `w*`, `dw_*` and `grad_w` methods are provided. `q` is always `>= 0`.
+pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
+    /// Short human-readable name, e.g. `"cubic_spline"`.
+    fn name(&self) -> &'static str;
+
+    /// Support radius in units of h: f(q) = 0 for q >= support().
+    fn support(&self) -> T;
+
+    /// Normalisation σ_D for dimension `dim` (1, 2 or 3). Panics for other `dim`.
+    fn sigma(&self, dim: usize) -> T;
+
+    /// Shape function f(q) in dimension `dim` (0 for q >= support()).
+    fn f(&self, q: T, dim: usize) -> T;
+
+    /// Derivative df/dq in dimension `dim` (0 for q >= support()).
+    fn df(&self, q: T, dim: usize) -> T;
+
+    /// (f(q), df/dq) together; override where it saves work (one `exp` for the Gaussian).
+    #[inline]
+    fn f_df(&self, q: T, dim: usize) -> (T, T) {
+        (self.f(q, dim), self.df(q, dim))
+    }
+
+    /// W(r, h) = σ_D f(q) / h^D.
     #[inline]
     fn w<const D: usize>(&self, r: T, h: T) -> T {
-        self.sigma(D) * self.f(r / h) / h.powi(D as i32)
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let hinv = T::one() / h;
+        self.sigma(D) * pow_d::<T, D>(hinv) * self.f(r * hinv, D)
     }
+
+    /// ∂W/∂r = σ_D f'(q) / h^(D+1).
     #[inline]
     fn dw_dr<const D: usize>(&self, r: T, h: T) -> T {
-        self.sigma(D) * self.df(r / h) / h.powi(D as i32 + 1)
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let hinv = T::one() / h;
+        self.sigma(D) * pow_d::<T, D>(hinv) * hinv * self.df(r * hinv, D)
     }
+
+    /// (W, ∂W/∂r) together.
     #[inline]
     fn w_dw_dr<const D: usize>(&self, r: T, h: T) -> (T, T) {
-        let (f, df) = self.f_df(r / h);
-        let s = self.sigma(D) / h.powi(D as i32);
-        (s * f, s * df / h)
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let hinv = T::one() / h;
+        let (f, df) = self.f_df(r * hinv, D);
+        let s = self.sigma(D) * pow_d::<T, D>(hinv);
+        (s * f, s * hinv * df)
     }
+
+    /// ∂W/∂h at fixed r = −σ_D [D f(q) + q f'(q)] / h^(D+1); what a scheme needs to iterate h.
     #[inline]
     fn dw_dh<const D: usize>(&self, r: T, h: T) -> T {
-        let q = r / h;
-        let (f, df) = self.f_df(q);
-        -self.sigma(D) * (T::c(D as f64) * f + q * df) / h.powi(D as i32 + 1)
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let hinv = T::one() / h;
+        let q = r * hinv;
+        let (f, df) = self.f_df(q, D);
+        -self.sigma(D) * pow_d::<T, D>(hinv) * hinv * (T::c(D as f64) * f + q * df)
     }
+
+    /// ∇_i W(x_i − x_j, h) = (∂W/∂r) x_ij / r with `r = |x_ij|` supplied by the caller;
+    /// the zero vector at r = 0 (all kernels here have f'(0) = 0).
     #[inline]
     fn grad_w<const D: usize>(&self, x_ij: &SVector<T, D>, r: T, h: T) -> SVector<T, D> {
         if r > T::zero() {
             x_ij * (self.dw_dr::<D>(r, h) / r)
         } else {
             SVector::zeros()
-        }
-    }
-}
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Gaussian;
-impl<T: Real> Kernel<T> for Gaussian {
-    fn name(&self) -> &'static str {
-        "gaussian"
-    }
-    fn support(&self) -> T {
-        T::c(3.0)
-    }
-    fn sigma(&self, dim: usize) -> T {
-        T::c(std::f64::consts::PI.powf(-(dim as f64) / 2.0))
-    }
-    fn f(&self, q: T) -> T {
-        if q < T::c(3.0) {
-            (-q * q).exp()
-        } else {
-            T::zero()
-        }
-    }
-    fn df(&self, q: T) -> T {
-        if q < T::c(3.0) {
-            T::c(-2.0) * q * (-q * q).exp()
-        } else {
-            T::zero()
-        }
-    }
-}
-#[derive(Clone, Copy, Debug, Default)]
-pub struct CubicSpline;
-impl<T: Real> Kernel<T> for CubicSpline {
-    fn name(&self) -> &'static str {
-        "m4"
-    }
-    fn support(&self) -> T {
-        T::c(2.0)
-    }
-    fn sigma(&self, dim: usize) -> T {
-        T::c(
-            [
-                2.0 / 3.0,
-                10.0 / (7.0 * std::f64::consts::PI),
-                1.0 / std::f64::consts::PI,
-            ][dim - 1],
-        )
-    }
-    fn f(&self, q: T) -> T {
-        if q < T::one() {
-            T::one() - T::c(1.5) * q * q + T::c(0.75) * q * q * q
-        } else if q < T::c(2.0) {
-            let t = T::c(2.0) - q;
-            T::c(0.25) * t * t * t
-        } else {
-            T::zero()
-        }
-    }
-    fn df(&self, q: T) -> T {
-        if q < T::one() {
-            T::c(-3.0) * q + T::c(2.25) * q * q
-        } else if q < T::c(2.0) {
-            let t = T::c(2.0) - q;
-            T::c(-0.75) * t * t
-        } else {
-            T::zero()
         }
     }
 }

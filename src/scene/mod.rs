@@ -1,5 +1,7 @@
 //! Initial conditions: lattices and the scenes built from them.
 
 pub mod lattice;
+pub mod shock_tube;
 
 pub use lattice::lattice;
+pub use shock_tube::{L1, ShockTube, l1_errors};

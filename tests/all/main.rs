@@ -2,5 +2,9 @@
 
 mod common;
 mod density;
+mod interpolant;
+mod kernel;
+mod limiter;
 mod neighbours;
+mod riemann;
 mod validation;

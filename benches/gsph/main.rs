@@ -1,0 +1,15 @@
+//! gsph benchmarks, one binary with a group per phase: `cargo bench --bench gsph`.
+
+use criterion::{criterion_group, criterion_main};
+
+mod interpolant;
+mod kernel;
+mod riemann;
+
+criterion_group!(
+    benches,
+    kernel::benches,
+    riemann::benches,
+    interpolant::benches
+);
+criterion_main!(benches);

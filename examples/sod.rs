@@ -1,0 +1,196 @@
+//! The Sod shock tube with a chosen scheme: L1 errors, cost, and a CSV profile.
+//!
+//! cargo run --release --example sod -- --scheme gsph2 --solver exact --interp linear \
+//!     --n 900 --dim 1 --precision f64 --threads 2 --t-end 0.2 --csv sod.csv [--json]
+
+#[path = "common/cli.rs"]
+mod cli;
+
+use std::io::Write;
+use std::time::Instant;
+
+use gsph::scene::{ShockTube, l1_errors};
+use gsph::select::{SchemeSpec, SchemeVisitor};
+use gsph::{ForceScheme, Real, RunConfig, Simulation};
+
+const HELP: &str = "\
+Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, gamma = 1.4)
+
+Options:
+  --scheme sph|cw03|gsph1|gsph2     scheme family (default gsph2)
+  --solver exact|vanleer|hllc|acoustic   Riemann solver of the GSPH schemes (default exact)
+  --interp linear|cubic             density interpolant of I02 GSPH (default linear)
+  --n <particles>                   all particles, equal masses (default 900)
+  --dim 1|2                         1-D tube or 2-D strip (default 1)
+  --precision f32|f64               floating-point type (default f64)
+  --threads <k>                     rayon threads (default: all cores)
+  --t-end <t>                       end time (default 0.2; at most 0.28 before waves reach the walls)
+  --csv <path>                      write x, rho, u, p, m, rho_exact, u_exact, p_exact per particle
+  --json                            print one JSON object instead of text
+  --help                            this text";
+
+struct Opts {
+    n: usize,
+    t_end: f64,
+    csv: Option<String>,
+}
+
+struct Report {
+    name: String,
+    n: usize,
+    steps: u64,
+    l1: gsph::scene::L1,
+    wall: f64,
+    neighbours: (f64, f64),
+}
+
+struct Run<'a>(&'a Opts);
+
+impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
+    type Output = Result<Report, String>;
+    fn visit<S: ForceScheme<T, D>>(self, scheme: S, eta: f64) -> Self::Output {
+        let o = self.0;
+        let tube = ShockTube::<T, D>::sod(o.n, eta).map_err(|e| e.to_string())?;
+        let name = scheme.name();
+        let n = tube.particles.len();
+        let mut sim = Simulation::new(
+            scheme,
+            tube.domain,
+            tube.eos,
+            tube.particles,
+            RunConfig::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        let start = Instant::now();
+        let steps = sim
+            .run_until(o.t_end, |_| true)
+            .map_err(|e| e.to_string())?;
+        let wall = start.elapsed().as_secs_f64();
+        let l1 = l1_errors(&tube.exact, &sim.particles, o.t_end);
+        if let Some(path) = &o.csv {
+            write_csv(path, &sim.particles, &tube.exact, o.t_end)
+                .map_err(|e| format!("{path}: {e}"))?;
+        }
+        Ok(Report {
+            name,
+            n,
+            steps,
+            l1,
+            wall,
+            neighbours: sim.neighbour_counts(),
+        })
+    }
+}
+
+fn write_csv<T: Real, const D: usize>(
+    path: &str,
+    p: &gsph::Particles<T, D>,
+    exact: &gsph::riemann::ExactSolution<f64>,
+    t: f64,
+) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(f, "x,rho,u,p,m,rho_exact,u_exact,p_exact")?;
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by(|&a, &b| {
+        p.x[a][0]
+            .partial_cmp(&p.x[b][0])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    for i in order {
+        let x = p.x[i][0].to_f64();
+        let s = exact.sample(x / t);
+        writeln!(
+            f,
+            "{x},{},{},{},{},{},{},{}",
+            p.rho[i], p.v[i][0], p.p[i], p.m[i], s.rho, s.u, s.p
+        )?;
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("error: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn real_main() -> Result<(), String> {
+    let args = cli::Args::parse(
+        &[
+            "scheme",
+            "solver",
+            "interp",
+            "n",
+            "dim",
+            "precision",
+            "threads",
+            "t-end",
+            "csv",
+        ],
+        &["json", "help"],
+    )?;
+    if args.flag("help") {
+        println!("{HELP}");
+        return Ok(());
+    }
+    let spec = SchemeSpec {
+        family: args.get("scheme", gsph::select::Family::Gsph2)?,
+        solver: args.get("solver", gsph::select::SolverKind::Exact)?,
+        interp: args.get("interp", gsph::select::InterpKind::Linear)?,
+    };
+    let n: usize = args.get("n", 900)?;
+    let dim: usize = args.get("dim", 1)?;
+    let precision: String = args.get("precision", "f64".to_string())?;
+    let threads: usize = args.get("threads", 0)?;
+    let t_end: f64 = args.get("t-end", 0.2)?;
+    if !(t_end > 0.0 && t_end <= 0.28) {
+        return Err(format!("--t-end {t_end}: must lie in (0, 0.28]"));
+    }
+    let opts = Opts {
+        n,
+        t_end,
+        csv: args.opt("csv").map(String::from),
+    };
+    let report = cli::with_threads(threads, || match (dim, precision.as_str()) {
+        (1, "f64") => spec.visit::<f64, 1, _>(Run(&opts)),
+        (1, "f32") => spec.visit::<f32, 1, _>(Run(&opts)),
+        (2, "f64") => spec.visit::<f64, 2, _>(Run(&opts)),
+        (2, "f32") => spec.visit::<f32, 2, _>(Run(&opts)),
+        (1 | 2, p) => Err(format!("--precision {p}: expected f32 or f64")),
+        (d, _) => Err(format!("--dim {d}: expected 1 or 2")),
+    })??;
+    let pps = report.n as f64 * report.steps as f64 / report.wall;
+    if args.flag("json") {
+        println!(
+            "{{\"scheme\":\"{}\",\"solver\":\"{}\",\"interp\":\"{}\",\"name\":\"{}\",\"dim\":{dim},\"precision\":\"{precision}\",\"n\":{},\"steps\":{},\"t_end\":{t_end},\"l1_rho\":{:e},\"l1_u\":{:e},\"l1_p\":{:e},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}}}",
+            spec.family.as_str(),
+            spec.solver.as_str(),
+            spec.interp.as_str(),
+            report.name,
+            report.n,
+            report.steps,
+            report.l1.rho,
+            report.l1.u,
+            report.l1.p,
+            report.wall,
+            pps,
+            report.neighbours.0,
+            report.neighbours.1
+        );
+    } else {
+        println!(
+            "{} ({dim}-D, {precision}), N = {}, t = {t_end}",
+            report.name, report.n
+        );
+        println!(
+            "L1: rho {:.4e}  u {:.4e}  p {:.4e}",
+            report.l1.rho, report.l1.u, report.l1.p
+        );
+        println!(
+            "{} steps in {:.3} s: {:.3e} particle-steps/s; neighbours: density {:.1}, force {:.1}",
+            report.steps, report.wall, pps, report.neighbours.0, report.neighbours.1
+        );
+    }
+    Ok(())
+}

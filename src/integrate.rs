@@ -1,0 +1,330 @@
+//! Time integration: the I02-style single-evaluation step and the [`Simulation`] driver.
+//!
+//! One step from t^n (one force evaluation):
+//! 1. density (and h), gradients, at x^n;
+//! 2. Δt = min(C_cfl h/v_sig [scheme], C_f √(h/|a^{n−1}|), Δt_max, t_end − t);
+//! 3. forces a^n, (du/dt)^n for that Δt (energy equations written with v^{n+½});
+//! 4. v^{n+½} = v^n + ½Δt a^n, v^{n+1} = v^n + Δt a^n, u^{n+1} = u^n + Δt (du/dt)^n,
+//!    x^{n+1} = x^n + Δt v^{n+½}, then the boundaries (wrap, reflect).
+//!
+//! The kinetic energy changes by exactly Δt Σ m a·v^{n+½}, so schemes whose pair terms are
+//! antisymmetric and whose energy equation uses v^{n+½} (GSPH, CW03) conserve total energy to
+//! round-off. A step that produces a non-finite value or a non-positive energy, or a Δt below
+//! `dt_min`, returns an error naming the particle, step and time; the state before that step
+//! is kept.
+
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::eos::IdealGas;
+use crate::error::{Error, Quantity, Result};
+use crate::neighbours::{Neighbours, Reach};
+use crate::particles::{Particles, apply};
+use crate::real::Real;
+use crate::scheme::{Ctx, Derivatives, ForceScheme};
+
+/// Run parameters of the driver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunConfig {
+    /// Force criterion coefficient C_f in Δt ≤ C_f √(h/|a|).
+    pub force_factor: f64,
+    /// Largest step allowed.
+    pub dt_max: f64,
+    /// A step below this is a time-step collapse (an error).
+    pub dt_min: f64,
+    /// Reorder particles by grid cell every this many steps (0: never).
+    pub sort_every: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            force_factor: 0.25,
+            dt_max: f64::INFINITY,
+            dt_min: 1e-12,
+            sort_every: 50,
+        }
+    }
+}
+
+/// Summary of one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInfo {
+    pub dt: f64,
+    pub time: f64,
+    pub step: u64,
+}
+
+/// A scene in motion: particles, box, equation of state and scheme, stepped to an end time.
+pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
+    pub scheme: S,
+    pub domain: Domain<T, D>,
+    pub eos: IdealGas<T>,
+    pub particles: Particles<T, D>,
+    /// dv/dt and du/dt of the last force evaluation.
+    pub derivatives: Derivatives<T, D>,
+    pub config: RunConfig,
+    pub time: f64,
+    pub step: u64,
+    workspace: S::Workspace,
+    nb_density: Neighbours<T, D>,
+    nb_force: Neighbours<T, D>,
+    saved: Option<Particles<T, D>>,
+}
+
+impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
+    /// Checks the particles against the box (wrapping periodic axes) and sets up the buffers.
+    pub fn new(
+        scheme: S,
+        domain: Domain<T, D>,
+        eos: IdealGas<T>,
+        mut particles: Particles<T, D>,
+        config: RunConfig,
+    ) -> Result<Self> {
+        domain.check(&particles)?;
+        for i in 0..particles.len() {
+            let (mut x, mut v) = (particles.x[i], particles.v[i]);
+            domain.enforce(&mut x, &mut v);
+            particles.x[i] = x;
+            particles.v[i] = v;
+        }
+        if !(config.dt_min >= 0.0) || !(config.dt_max > config.dt_min) {
+            return Err(Error::InvalidParameter {
+                name: "dt_min/dt_max",
+                value: config.dt_min,
+                reason: "need 0 <= dt_min < dt_max",
+            });
+        }
+        let n = particles.len();
+        Ok(Self {
+            scheme,
+            domain,
+            eos,
+            particles,
+            derivatives: Derivatives::zeros(n),
+            config,
+            time: 0.0,
+            step: 0,
+            workspace: S::Workspace::default(),
+            nb_density: Neighbours::new(),
+            nb_force: Neighbours::new(),
+            saved: None,
+        })
+    }
+
+    /// The scheme's workspace (gradients etc.) as of the last evaluation.
+    pub fn workspace(&self) -> &S::Workspace {
+        &self.workspace
+    }
+
+    /// Mean neighbour counts of the last (density, force) loops.
+    pub fn neighbour_counts(&self) -> (f64, f64) {
+        (self.nb_density.mean_count(), self.nb_force.mean_count())
+    }
+
+    /// Density, gradients and force lists at the current positions (no forces).
+    fn prepare(&mut self) -> Result<()> {
+        let ctx = Ctx {
+            domain: &self.domain,
+            eos: &self.eos,
+            dt: T::zero(),
+        };
+        self.scheme.density(
+            &ctx,
+            &mut self.particles,
+            &mut self.nb_density,
+            &mut self.workspace,
+        )?;
+        if self.scheme.needs_gradients() {
+            self.scheme
+                .gradients(&ctx, &self.particles, &self.nb_density, &mut self.workspace)?;
+        }
+        self.nb_force.build(
+            &self.domain,
+            &self.particles.x,
+            &self.particles.h,
+            self.scheme.force_reach(),
+            Reach::Symmetric,
+        )
+    }
+
+    fn forces(&mut self, dt: T) -> Result<()> {
+        let ctx = Ctx {
+            domain: &self.domain,
+            eos: &self.eos,
+            dt,
+        };
+        self.scheme.forces(
+            &ctx,
+            &self.particles,
+            &self.nb_force,
+            &mut self.workspace,
+            &mut self.derivatives,
+        )
+    }
+
+    /// One force evaluation at the current state with Δt = 0 (e.g. the acceleration profile of
+    /// Fig. 1); leaves positions and velocities unchanged.
+    pub fn evaluate(&mut self) -> Result<()> {
+        self.prepare()?;
+        self.forces(T::zero())
+    }
+
+    /// Recomputes ρ, P, c (and h) at the current positions, e.g. for output after a run.
+    pub fn refresh(&mut self) -> Result<()> {
+        self.prepare()
+    }
+
+    /// The time step the next step would take (without the end-time clip).
+    fn next_dt(&self) -> (T, usize) {
+        let ctx = Ctx {
+            domain: &self.domain,
+            eos: &self.eos,
+            dt: T::zero(),
+        };
+        let mut dt = self
+            .scheme
+            .time_step(&ctx, &self.particles, &self.nb_force, &self.workspace);
+        let mut limiter = usize::MAX;
+        let cf = T::c(self.config.force_factor);
+        for (i, a) in self.derivatives.a.iter().enumerate() {
+            let an = a.norm();
+            if an > T::zero() {
+                let d = cf * (self.particles.h[i] / an).sqrt();
+                if d < dt {
+                    dt = d;
+                    limiter = i;
+                }
+            }
+        }
+        (dt.min(T::c(self.config.dt_max)), limiter)
+    }
+
+    /// Advances one step, at most to `t_end`. On error the state before the step is restored.
+    pub fn advance(&mut self, t_end: f64) -> Result<StepInfo> {
+        let (step, time) = (self.step, self.time);
+        if self.config.sort_every > 0 && step > 0 && step % self.config.sort_every == 0 {
+            self.sort_by_cell();
+        }
+        let saved = self.saved.get_or_insert_with(|| self.particles.clone());
+        saved.clone_from(&self.particles);
+        let result = self.try_step(t_end);
+        match result {
+            Ok(dt) => {
+                self.step += 1;
+                self.time += dt;
+                Ok(StepInfo {
+                    dt,
+                    time: self.time,
+                    step: self.step,
+                })
+            }
+            Err(e) => {
+                if let Some(s) = &self.saved {
+                    self.particles.clone_from(s);
+                }
+                Err(e.at(step, time))
+            }
+        }
+    }
+
+    fn try_step(&mut self, t_end: f64) -> Result<f64> {
+        self.prepare()?;
+        let (dt, limiter) = self.next_dt();
+        let mut dtf = dt.to_f64();
+        if !(dtf >= self.config.dt_min) {
+            let index = if limiter == usize::MAX { 0 } else { limiter };
+            return Err(Error::TimeStepCollapse {
+                index,
+                dt: dtf,
+                dt_min: self.config.dt_min,
+                when: None,
+            });
+        }
+        let remaining = t_end - self.time;
+        if remaining < dtf {
+            dtf = remaining.max(0.0);
+        } else if remaining < 1.5 * dtf {
+            // Avoid a sliver of a last step.
+            dtf = 0.5 * remaining;
+        }
+        let dt = T::c(dtf);
+        self.forces(dt)?;
+        let half = T::c(0.5);
+        let domain = self.domain;
+        let Particles { x, v, u, .. } = &mut self.particles;
+        let Derivatives { a, du } = &self.derivatives;
+        x.par_iter_mut()
+            .zip(v.par_iter_mut())
+            .zip(u.par_iter_mut())
+            .enumerate()
+            .try_for_each(|(i, ((xi, vi), ui))| -> Result<()> {
+                let vh = *vi + a[i] * (half * dt);
+                let mut vn = *vi + a[i] * dt;
+                let un = *ui + du[i] * dt;
+                let mut xn = *xi + vh * dt;
+                let bad = |q: Quantity, value: T| Error::Unphysical {
+                    index: i,
+                    quantity: q,
+                    value: value.to_f64(),
+                    when: None,
+                };
+                if !finite(&a[i]) {
+                    return Err(bad(Quantity::Acceleration, a[i].norm()));
+                }
+                if !du[i].to_f64().is_finite() {
+                    return Err(bad(Quantity::EnergyRate, du[i]));
+                }
+                if !(un > T::zero()) {
+                    // u ≤ 0 means P ≤ 0 for the ideal gas.
+                    return Err(bad(Quantity::InternalEnergy, un));
+                }
+                domain.enforce(&mut xn, &mut vn);
+                *xi = xn;
+                *vi = vn;
+                *ui = un;
+                Ok(())
+            })?;
+        Ok(dtf)
+    }
+
+    /// Runs to `t_end`, calling `on_step` after every step (and once before the first); a
+    /// callback returning `false` stops the run early. Densities are refreshed at the end so
+    /// that ρ, P, h describe the final positions.
+    pub fn run_until<F>(&mut self, t_end: f64, mut on_step: F) -> Result<u64>
+    where
+        F: FnMut(&Self) -> bool,
+    {
+        let start = self.step;
+        if !on_step(self) {
+            return Ok(0);
+        }
+        while self.time < t_end * (1.0 - 1e-12) {
+            self.advance(t_end)?;
+            if !on_step(self) {
+                break;
+            }
+        }
+        self.refresh().map_err(|e| e.at(self.step, self.time))?;
+        Ok(self.step - start)
+    }
+
+    /// Reorders particles by grid cell of the last force-list build (cache locality).
+    pub fn sort_by_cell(&mut self) {
+        if self.nb_force.len() != self.particles.len() {
+            return;
+        }
+        let order = self.nb_force.cell_order();
+        if order.len() != self.particles.len() {
+            return;
+        }
+        self.particles.permute(&order);
+        apply(&mut self.derivatives.a, &order);
+        apply(&mut self.derivatives.du, &order);
+    }
+}
+
+fn finite<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {
+    v.iter().all(|c| c.to_f64().is_finite())
+}

@@ -1,0 +1,341 @@
+//! Godunov SPH (Inutsuka 2002) and, as its special case, the simplest GSPH of Cha & Whitworth
+//! (2003).
+//!
+//! Pair (i, j), e = (x_i − x_j)/r, s the coordinate along e from the pair midpoint:
+//!
+//! dv_i/dt = −Σ_j m_j P*_ij [V²_ij(h_i) ∇_i W(r, σh_i) + V²_ij(h_j) ∇_i W(r, σh_j)]  (Eq. 17)
+//! du_i/dt = −Σ_j m_j P*_ij (v*_ij − v_i^{n+½}) · [same bracket]
+//!
+//! with V²_ij from a [`DensityInterpolant`], P*_ij and v*_ij = u*_ij e from a [`RiemannSolver`]
+//! (left state j, right state i) and σ the force-kernel scale: **σ = √2 by default**, I02's
+//! derivation (the product of two Gaussians of width h is a Gaussian of width √2 h in x_ij).
+//! With the [`Point`] interpolant (V² = 1/ρ², s* = 0) and σ = 1 this is CW03's simplest GSPH.
+//!
+//! Energy: writing B_ij for the bracket, du_i/dt = −Σ_j m_j P* u* (B_ij·e) − a_i·v_i^{n+½}; with
+//! the step of [`crate::Simulation`] (v^{n+1} = v^n + Δt a^n, kinetic change Δt a·v^{n+½}) the
+//! total energy changes by −Δt Σ_ij m_i m_j P* u* B_ij·e = 0, since B_ij·e is antisymmetric and
+//! P*, u* e symmetric under i ↔ j: energy is conserved to round-off.
+//!
+//! Second order (I02's time-centred MUSCL-type reconstruction): ρ, P and the normal velocity are
+//! reconstructed at the interface s* with limited slopes and traced back over half a step,
+//! q_R = q_i + q'_i (s* − Δs/2 + τ_i/2), q_L = q_j + q'_j (s* + Δs/2 − τ_j/2), τ_k = min(c_k Δt, Δs)
+//! (the clamp c Δt ≤ Δs). Slopes along e: q'_k = ∇q_k·e, and e·(∇v)_k·e for the velocity; each
+//! is limited with a [`Limiter`] acting on δq_k = q'_k Δs against Δq = q_i − q_j. A reconstructed
+//! ρ or P that is not positive falls back to the particle value. The optional I02-style
+//! constraints zero the velocity slopes when their signs differ and drop the pair to first order
+//! when its approach speed exceeds a fraction of min(c_i, c_j).
+
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+use super::gradients::{Gradients, Wanted};
+use super::{Ctx, Derivatives, ForceScheme, courant_step};
+use crate::density::{HMode, compute_density};
+use crate::error::{Error, Result};
+use crate::interpolant::{DensityInterpolant, PairLine, Point};
+use crate::kernel::Kernel;
+use crate::limiter::{Limiter, Mc};
+use crate::neighbours::{Neighbours, unpack};
+use crate::particles::Particles;
+use crate::real::Real;
+use crate::riemann::{RiemannSolver, State};
+
+/// Order of the Riemann states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// The particle values.
+    First,
+    /// Time-centred, limited linear reconstruction at s*.
+    Second,
+}
+
+/// Godunov SPH, generic over kernel, density interpolant, Riemann solver and limiter.
+#[derive(Clone, Copy, Debug)]
+pub struct Gsph<K, I, S, L = Mc> {
+    pub kernel: K,
+    pub interpolant: I,
+    pub solver: S,
+    pub limiter: L,
+    pub order: Order,
+    /// Force-kernel scale σ: √2 (I02, default) or 1 (CW03; also PySPH's current choice).
+    pub kernel_scale: f64,
+    pub h_mode: HMode,
+    /// Courant number on h / v_sig.
+    pub courant: f64,
+    /// I02-style constraints: `Some(f)` zeroes velocity slopes of opposite sign and uses first
+    /// order for pairs approaching faster than f · min(c_i, c_j).
+    pub i02_constraints: Option<f64>,
+}
+
+impl<K, I, S> Gsph<K, I, S, Mc> {
+    /// I02 GSPH: force kernel at √2 h, MC limiter, adaptive h with η, Courant number 0.3.
+    pub fn i02(kernel: K, interpolant: I, solver: S, order: Order, eta: f64) -> Self {
+        Self {
+            kernel,
+            interpolant,
+            solver,
+            limiter: Mc,
+            order,
+            kernel_scale: std::f64::consts::SQRT_2,
+            h_mode: HMode::Adaptive {
+                eta,
+                tol: 1e-6,
+                max_iter: 50,
+            },
+            courant: 0.3,
+            i02_constraints: None,
+        }
+    }
+}
+
+impl<K, S> Gsph<K, Point, S, Mc> {
+    /// The simplest GSPH of Cha & Whitworth (2003): the SPH momentum form with P* in place of
+    /// pressures and viscosity (point interpolant, force kernel at h), first order.
+    pub fn cw03(kernel: K, solver: S, eta: f64) -> Self {
+        let mut s = Gsph::i02(kernel, Point, solver, Order::First, eta);
+        s.kernel_scale = 1.0;
+        s
+    }
+}
+
+impl<K, I, S, L> Gsph<K, I, S, L> {
+    /// The same scheme with another slope limiter.
+    pub fn with_limiter<L2>(self, limiter: L2) -> Gsph<K, I, S, L2> {
+        Gsph {
+            kernel: self.kernel,
+            interpolant: self.interpolant,
+            solver: self.solver,
+            limiter,
+            order: self.order,
+            kernel_scale: self.kernel_scale,
+            h_mode: self.h_mode,
+            courant: self.courant,
+            i02_constraints: self.i02_constraints,
+        }
+    }
+}
+
+/// Workspace: the gradients second order and the cubic interpolant need.
+#[derive(Clone, Debug, Default)]
+pub struct GsphWorkspace<T: Real, const D: usize> {
+    pub gradients: Gradients<T, D>,
+}
+
+/// A reconstructed pair state: slope-limited and traced value, or the particle value when that
+/// is not positive (for ρ and P).
+#[inline(always)]
+fn traced<T: Real>(q: T, slope: T, offset: T, positive: bool) -> T {
+    let r = q + slope * offset;
+    if positive && !(r > T::zero()) { q } else { r }
+}
+
+impl<T, const D: usize, K, I, S, L> ForceScheme<T, D> for Gsph<K, I, S, L>
+where
+    T: Real,
+    K: Kernel<T>,
+    I: DensityInterpolant<T>,
+    S: RiemannSolver<T>,
+    L: Limiter<T>,
+{
+    type Workspace = GsphWorkspace<T, D>;
+
+    fn name(&self) -> String {
+        let is_cw03 = self.interpolant.name() == "point" && self.kernel_scale == 1.0;
+        let family = match (is_cw03, self.order) {
+            (true, Order::First) => "cw03".to_string(),
+            (true, Order::Second) => "cw03-2".to_string(),
+            (false, Order::First) => "gsph1".to_string(),
+            (false, Order::Second) => "gsph2".to_string(),
+        };
+        let mut s = format!("{family}/{}", self.solver.name());
+        if !is_cw03 {
+            s += &format!("/{}", self.interpolant.name());
+        }
+        if self.order == Order::Second {
+            s += &format!("/{}", self.limiter.name());
+        }
+        s
+    }
+
+    fn force_reach(&self) -> T {
+        self.kernel.support() * T::c(self.kernel_scale)
+    }
+
+    fn density(
+        &self,
+        ctx: &Ctx<'_, T, D>,
+        particles: &mut Particles<T, D>,
+        nb: &mut Neighbours<T, D>,
+        _ws: &mut Self::Workspace,
+    ) -> Result<()> {
+        compute_density(
+            &self.kernel,
+            ctx.eos,
+            ctx.domain,
+            particles,
+            nb,
+            self.h_mode,
+        )
+    }
+
+    fn needs_gradients(&self) -> bool {
+        self.order == Order::Second || I::NEEDS_SLOPES
+    }
+
+    fn gradients(
+        &self,
+        _ctx: &Ctx<'_, T, D>,
+        particles: &Particles<T, D>,
+        nb: &Neighbours<T, D>,
+        ws: &mut Self::Workspace,
+    ) -> Result<()> {
+        let second = self.order == Order::Second;
+        let wanted = Wanted {
+            rho: true,
+            p: second,
+            v: second,
+        };
+        ws.gradients.compute(&self.kernel, particles, nb, wanted);
+        Ok(())
+    }
+
+    fn time_step(
+        &self,
+        _ctx: &Ctx<'_, T, D>,
+        particles: &Particles<T, D>,
+        nb: &Neighbours<T, D>,
+        _ws: &Self::Workspace,
+    ) -> T {
+        courant_step(T::c(self.courant), particles, nb)
+    }
+
+    fn forces(
+        &self,
+        ctx: &Ctx<'_, T, D>,
+        particles: &Particles<T, D>,
+        nb: &Neighbours<T, D>,
+        ws: &mut Self::Workspace,
+        out: &mut Derivatives<T, D>,
+    ) -> Result<()> {
+        let (x, v, m, rho, p, c, h) = (
+            &particles.x,
+            &particles.v,
+            &particles.m,
+            &particles.rho,
+            &particles.p,
+            &particles.c,
+            &particles.h,
+        );
+        let images = nb.images();
+        let gamma = ctx.eos.gamma();
+        let dt = ctx.dt;
+        let half = T::c(0.5);
+        let scale = T::c(self.kernel_scale);
+        let second = self.order == Order::Second;
+        let slopes = I::NEEDS_SLOPES;
+        let g = &ws.gradients;
+        let shock = self.i02_constraints.map(T::c);
+        let (kernel, interp, solver, limiter) =
+            (&self.kernel, &self.interpolant, &self.solver, &self.limiter);
+        out.a
+            .par_iter_mut()
+            .zip(out.du.par_iter_mut())
+            .enumerate()
+            .try_for_each(|(i, (ai, dui))| -> Result<()> {
+                let vol_i = T::one() / rho[i];
+                let (hi, hsi) = (h[i], h[i] * scale);
+                let mut acc = SVector::<T, D>::zeros();
+                let mut work = T::zero();
+                for &entry in nb.of(i) {
+                    let (j, img) = unpack(entry);
+                    let im = &images[img];
+                    let xij = x[i] - im.point(&x[j]);
+                    let r = xij.norm();
+                    if r <= T::zero() {
+                        continue;
+                    }
+                    let dwi = kernel.dw_dr::<D>(r, hsi);
+                    let dwj = kernel.dw_dr::<D>(r, h[j] * scale);
+                    if dwi == T::zero() && dwj == T::zero() {
+                        continue;
+                    }
+                    let e = xij / r;
+                    let vol_j = T::one() / rho[j];
+                    let (grho_i, grho_j) = if slopes || second {
+                        (g.rho[i].dot(&e), im.vector(&g.rho[j]).dot(&e))
+                    } else {
+                        (T::zero(), T::zero())
+                    };
+                    let line = PairLine {
+                        v_i: vol_i,
+                        v_j: vol_j,
+                        dv_i: -grho_i * vol_i * vol_i,
+                        dv_j: -grho_j * vol_j * vol_j,
+                        r,
+                    };
+                    let vols = interp.volumes(&line, hi, h[j]);
+                    let vj = im.vector(&v[j]);
+                    let u_r = v[i].dot(&e);
+                    let u_l = vj.dot(&e);
+                    let (mut left, mut right) = (
+                        State {
+                            rho: rho[j],
+                            p: p[j],
+                            u: u_l,
+                        },
+                        State {
+                            rho: rho[i],
+                            p: p[i],
+                            u: u_r,
+                        },
+                    );
+                    let first_only = match shock {
+                        Some(f) => u_l - u_r > f * c[i].min(c[j]),
+                        None => false,
+                    };
+                    if second && !first_only {
+                        let tau_i = (c[i] * dt).min(r);
+                        let tau_j = (c[j] * dt).min(r);
+                        let off_r = vols.s_star - half * r + half * tau_i;
+                        let off_l = vols.s_star + half * r - half * tau_j;
+                        let lim = |dq: T, gi: T, gj: T| {
+                            (limiter.limit(dq, gi * r) / r, limiter.limit(dq, gj * r) / r)
+                        };
+                        let (si, sj) = lim(rho[i] - rho[j], grho_i, grho_j);
+                        right.rho = traced(rho[i], si, off_r, true);
+                        left.rho = traced(rho[j], sj, off_l, true);
+                        let (gpi, gpj) = (g.p[i].dot(&e), im.vector(&g.p[j]).dot(&e));
+                        let (si, sj) = lim(p[i] - p[j], gpi, gpj);
+                        right.p = traced(p[i], si, off_r, true);
+                        left.p = traced(p[j], sj, off_l, true);
+                        let gui = e.dot(&(g.v[i] * e));
+                        let guj = e.dot(&(im.tensor(&g.v[j]) * e));
+                        let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
+                        if shock.is_some() && si * sj < T::zero() {
+                            si = T::zero();
+                            sj = T::zero();
+                        }
+                        right.u = traced(u_r, si, off_r, false);
+                        left.u = traced(u_l, sj, off_l, false);
+                    }
+                    let star =
+                        solver
+                            .solve(&left, &right, gamma)
+                            .map_err(|failure| Error::Riemann {
+                                i,
+                                j,
+                                failure,
+                                when: None,
+                            })?;
+                    let b = vols.v2_i * dwi + vols.v2_j * dwj;
+                    let f = m[j] * star.p * b;
+                    acc -= e * f;
+                    work -= f * star.u;
+                }
+                *ai = acc;
+                let v_half = v[i] + acc * (half * dt);
+                *dui = work - acc.dot(&v_half);
+                Ok(())
+            })
+    }
+}

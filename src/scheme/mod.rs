@@ -1,0 +1,149 @@
+//! Force schemes: the phases every SPH scheme goes through, and the three families of gsph.
+//!
+//! | scheme | momentum equation | dissipation | type |
+//! |---|---|---|---|
+//! | standard SPH | Eq. 10: −Σ m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_i W̄_ij | Monaghan (1997) viscosity, optional Balsara switch | [`StandardSph`] |
+//! | simplest GSPH (CW03) | −Σ m_j P*_ij [∇_i W(h_i)/ρ_i² + ∇_i W(h_j)/ρ_j²] | Riemann solver | [`Gsph`] with [`crate::interpolant::Point`] and kernel scale 1 ([`Gsph::cw03`]) |
+//! | I02 GSPH | Eq. 17: −Σ m_j P*_ij [V²_ij(h_i) ∇_i W(√2 h_i) + V²_ij(h_j) ∇_i W(√2 h_j)] | Riemann solver | [`Gsph`] with [`crate::interpolant::Linear`] or [`crate::interpolant::Cubic`] ([`Gsph::i02`]) |
+//!
+//! A scheme implements [`ForceScheme`]; the [`crate::Simulation`] driver calls its phases in the
+//! order density → gradients (if needed) → time step → forces, once per step. Every loop is in
+//! gather form over flat neighbour lists (each particle sums its own terms), parallel with
+//! rayon and deterministic for any thread count. Downstream crates implement the trait for their
+//! own schemes (see `tests/all/custom_scheme.rs`).
+
+pub mod gradients;
+pub mod gsph;
+pub mod standard;
+
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::eos::IdealGas;
+use crate::error::Result;
+use crate::neighbours::{Neighbours, unpack};
+use crate::particles::Particles;
+use crate::real::Real;
+
+pub use gsph::{Gsph, Order};
+pub use standard::{StandardSph, Viscosity};
+
+/// What the phases of a step see besides the particles.
+#[derive(Clone, Copy, Debug)]
+pub struct Ctx<'a, T: Real, const D: usize> {
+    pub domain: &'a Domain<T, D>,
+    pub eos: &'a IdealGas<T>,
+    /// The step the forces will be used for (0 for a single force evaluation). Second-order
+    /// GSPH traces characteristics over it; the energy equations use v^{n+½} = v^n + ½ dt a^n.
+    pub dt: T,
+}
+
+/// dv/dt and du/dt of every particle, written by the force phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derivatives<T: Real, const D: usize> {
+    pub a: Vec<SVector<T, D>>,
+    pub du: Vec<T>,
+}
+
+impl<T: Real, const D: usize> Derivatives<T, D> {
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            a: vec![SVector::zeros(); n],
+            du: vec![T::zero(); n],
+        }
+    }
+}
+
+/// A hydrodynamic scheme, as a set of phases (after SWIFT's split of hydro schemes).
+///
+/// The neighbour lists are built by the driver: `density` receives a reusable buffer and builds
+/// its own gather lists (it changes h); `gradients` sees those gather lists; `time_step` and
+/// `forces` see symmetric lists of reach [`ForceScheme::force_reach`] · max(h_i, h_j).
+pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
+    /// Per-particle storage of the scheme (gradients, switches); reused between steps.
+    type Workspace: Default + Send + Sync;
+
+    /// A short description for output, e.g. `"gsph2/exact/linear"`.
+    fn name(&self) -> String;
+
+    /// Reach of the force loop in units of h (kernel support times the force kernel's scale).
+    fn force_reach(&self) -> T;
+
+    /// Density phase: sets ρ, P, c (and h when the scheme adapts it).
+    fn density(
+        &self,
+        ctx: &Ctx<'_, T, D>,
+        particles: &mut Particles<T, D>,
+        nb: &mut Neighbours<T, D>,
+        ws: &mut Self::Workspace,
+    ) -> Result<()>;
+
+    /// Whether the gradient phase is needed.
+    fn needs_gradients(&self) -> bool {
+        false
+    }
+
+    /// Gradient phase (over the gather lists of the density phase).
+    fn gradients(
+        &self,
+        _ctx: &Ctx<'_, T, D>,
+        _particles: &Particles<T, D>,
+        _nb: &Neighbours<T, D>,
+        _ws: &mut Self::Workspace,
+    ) -> Result<()> {
+        Ok(())
+    }
+
+    /// The largest stable step for the current state (the driver adds the force criterion and
+    /// the end time).
+    fn time_step(
+        &self,
+        ctx: &Ctx<'_, T, D>,
+        particles: &Particles<T, D>,
+        nb: &Neighbours<T, D>,
+        ws: &Self::Workspace,
+    ) -> T;
+
+    /// Force phase: dv/dt and du/dt of every particle for a step of `ctx.dt`.
+    fn forces(
+        &self,
+        ctx: &Ctx<'_, T, D>,
+        particles: &Particles<T, D>,
+        nb: &Neighbours<T, D>,
+        ws: &mut Self::Workspace,
+        out: &mut Derivatives<T, D>,
+    ) -> Result<()>;
+}
+
+/// Courant step `C · min_i h_i / v_sig,i` with the signal velocity
+/// v_sig,i = max_j (c_i + c_j − 3 min(0, v_ij·e_ij)) over the force neighbours (and 2 c_i for an
+/// isolated particle). Shared by the schemes of this crate.
+pub fn courant_step<T: Real, const D: usize>(
+    courant: T,
+    particles: &Particles<T, D>,
+    nb: &Neighbours<T, D>,
+) -> T {
+    let (x, v, c, h) = (&particles.x, &particles.v, &particles.c, &particles.h);
+    let images = nb.images();
+    let three = T::c(3.0);
+    (0..particles.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut vsig = c[i] + c[i];
+            for &e in nb.of(i) {
+                let (j, img) = unpack(e);
+                let im = &images[img];
+                let xij = x[i] - im.point(&x[j]);
+                let r = xij.norm();
+                if r <= T::zero() {
+                    continue;
+                }
+                let w = (v[i] - im.vector(&v[j])).dot(&xij) / r;
+                let s = c[i] + c[j] - three * w.min(T::zero());
+                vsig = vsig.max(s);
+            }
+            courant * h[i] / vsig
+        })
+        .reduce(|| T::c(1e30), |a, b| a.min(b))
+}

@@ -1,0 +1,935 @@
+//! Tests of `gsph::riemann`: published star states, invariances, failure modes, agreement of the
+//! approximate solvers, f32/f64 consistency and the sampled exact solution.
+
+use gsph::Real;
+use gsph::riemann::*;
+use quickcheck::{Arbitrary, Gen, QuickCheck, TestResult};
+
+const G14: f64 = 1.4;
+
+/// A state from Toro's `(ρ, u, P)` ordering.
+fn st<T: Real>(rho: f64, u: f64, p: f64) -> State<T> {
+    State {
+        rho: T::c(rho),
+        p: T::c(p),
+        u: T::c(u),
+    }
+}
+
+/// Toro (2009) Table 4.1 tests 1–5 with the exact star values of Table 4.2 as published:
+/// (name, left, right, P*, unit of last digit of P*, u*, unit of last digit of u*, ρ*L, ρ*R).
+#[allow(clippy::type_complexity)]
+fn toro() -> Vec<(
+    &'static str,
+    State<f64>,
+    State<f64>,
+    f64,
+    f64,
+    f64,
+    f64,
+    f64,
+    f64,
+)> {
+    vec![
+        (
+            "sod",
+            st(1.0, 0.0, 1.0),
+            st(0.125, 0.0, 0.1),
+            0.30313,
+            1e-5,
+            0.92745,
+            1e-5,
+            0.42632,
+            0.26557,
+        ),
+        (
+            "123",
+            st(1.0, -2.0, 0.4),
+            st(1.0, 2.0, 0.4),
+            0.00189,
+            1e-5,
+            0.0,
+            1e-5,
+            0.02185,
+            0.02185,
+        ),
+        (
+            "blast_left",
+            st(1.0, 0.0, 1000.0),
+            st(1.0, 0.0, 0.01),
+            460.894,
+            1e-3,
+            19.5975,
+            1e-4,
+            0.57506,
+            5.99924,
+        ),
+        (
+            "blast_right",
+            st(1.0, 0.0, 0.01),
+            st(1.0, 0.0, 100.0),
+            46.0950,
+            1e-4,
+            -6.19633,
+            1e-5,
+            5.99242,
+            0.57511,
+        ),
+        (
+            "colliding",
+            st(5.99924, 19.5975, 460.894),
+            st(5.99242, -6.19633, 46.0950),
+            1691.64,
+            1e-2,
+            8.68975,
+            1e-5,
+            14.2823,
+            31.0426,
+        ),
+    ]
+}
+
+/// `value` matches `published`, whose last digit has weight `unit`:
+/// |value − published| ≤ unit/2 + 5e-6 |published|. The second term allows for Toro's own iteration, which stops at a relative
+/// pressure change of 1e-6 (TOLPRE) and approaches from below: his test-5 P* = 1691.64 is
+/// 1691.647 to full precision. For the other values it is below one unit in the last digit.
+fn rounds_to(value: f64, published: f64, unit: f64) -> bool {
+    (value - published).abs() <= 0.5 * unit + 5e-6 * published.abs()
+}
+
+fn sound(s: &State<f64>, g: f64) -> f64 {
+    (g * s.p / s.rho).sqrt()
+}
+
+/// Independent implementation of Toro's pressure function, `(f_K(P), f_K'(P))`.
+fn f_k(p: f64, s: &State<f64>, g: f64) -> (f64, f64) {
+    let c = sound(s, g);
+    if p > s.p {
+        let a = 2.0 / ((g + 1.0) * s.rho);
+        let b = (g - 1.0) / (g + 1.0) * s.p;
+        let q = (a / (p + b)).sqrt();
+        ((p - s.p) * q, q * (1.0 - (p - s.p) / (2.0 * (b + p))))
+    } else {
+        let e = (g - 1.0) / (2.0 * g);
+        (
+            2.0 * c / (g - 1.0) * ((p / s.p).powf(e) - 1.0),
+            (p / s.p).powf(-(g + 1.0) / (2.0 * g)) / (s.rho * c),
+        )
+    }
+}
+
+fn is_vacuum(l: &State<f64>, r: &State<f64>, g: f64) -> bool {
+    2.0 * (sound(l, g) + sound(r, g)) / (g - 1.0) <= r.u - l.u
+}
+
+fn mirror<T: Real>(s: &State<T>) -> State<T> {
+    State {
+        rho: s.rho,
+        p: s.p,
+        u: -s.u,
+    }
+}
+
+fn to32(s: &State<f64>) -> State<f32> {
+    State {
+        rho: s.rho as f32,
+        p: s.p as f32,
+        u: s.u as f32,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Generators: integers mapped into physical ranges.
+
+fn unit(g: &mut Gen) -> f64 {
+    u32::arbitrary(g) as f64 / u32::MAX as f64
+}
+
+fn log_uniform(g: &mut Gen, lo: f64, hi: f64) -> f64 {
+    10f64.powf(lo + (hi - lo) * unit(g))
+}
+
+/// A general pair: ρ, P log-uniform over 8 decades each, u within ±3c of each side, γ ∈ [1.05, 3].
+/// About 10% of the draws are range endpoints (quickcheck's integer edge values).
+#[derive(Clone, Debug)]
+struct Pair {
+    l: State<f64>,
+    r: State<f64>,
+    gamma: f64,
+}
+
+impl Arbitrary for Pair {
+    fn arbitrary(g: &mut Gen) -> Self {
+        let gamma = 1.05 + 1.95 * unit(g);
+        let side = |g: &mut Gen| {
+            let rho = log_uniform(g, -4.0, 4.0);
+            let p = log_uniform(g, -4.0, 4.0);
+            let c = (gamma * p / rho).sqrt();
+            State {
+                rho,
+                p,
+                u: c * (6.0 * unit(g) - 3.0),
+            }
+        };
+        let l = side(g);
+        let r = side(g);
+        Pair { l, r, gamma }
+    }
+}
+
+/// A weak-wave pair: arbitrary density ratio (contact), |P_R/P_L − 1| < 0.09, velocity jump below
+/// 0.09 P_min/C_max, a common drift of up to ±2c. Wave strength is checked on the exact solution.
+#[derive(Clone, Debug)]
+struct WeakPair {
+    l: State<f64>,
+    r: State<f64>,
+    gamma: f64,
+}
+
+impl Arbitrary for WeakPair {
+    fn arbitrary(g: &mut Gen) -> Self {
+        let gamma = 1.05 + 1.95 * unit(g);
+        let rl = log_uniform(g, -3.0, 3.0);
+        let rr = log_uniform(g, -3.0, 3.0);
+        let pl = log_uniform(g, -3.0, 3.0);
+        let pr = pl * (1.0 + 0.18 * (unit(g) - 0.5));
+        let cmax = (gamma * pl * rl).sqrt().max((gamma * pr * rr).sqrt());
+        let drift = (gamma * pl / rl).sqrt() * (4.0 * unit(g) - 2.0);
+        let du = 0.18 * (unit(g) - 0.5) * pl.min(pr) / cmax;
+        WeakPair {
+            l: State {
+                rho: rl,
+                p: pl,
+                u: drift,
+            },
+            r: State {
+                rho: rr,
+                p: pr,
+                u: drift + du,
+            },
+            gamma,
+        }
+    }
+}
+
+fn qc(n: u64) -> QuickCheck {
+    QuickCheck::new().tests(n).max_tests(20 * n)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Published star states.
+
+#[test]
+fn exact_sod_star_state() {
+    // Toro publishes 5 significant digits; the exact value must round to them.
+    let s = Exact::default()
+        .solve(&st(1.0, 0.0, 1.0), &st(0.125, 0.0, 0.1), G14)
+        .unwrap();
+    // Published to 5 digits: the exact values must round to them (|Δ| ≤ half a unit = 0.5e-5,
+    // i.e. 1.7e-5 relative for P*, 5.4e-6 for u*).
+    assert!((s.p - 0.30313).abs() <= 0.5e-5, "P* = {}", s.p);
+    assert!((s.u - 0.92745).abs() <= 0.5e-5, "u* = {}", s.u);
+}
+
+#[test]
+fn exact_toro_star_states_to_published_digits() {
+    for (name, l, r, p, pu, u, uu, rho_l, rho_r) in toro() {
+        let s = Exact::default().solve(&l, &r, G14).unwrap();
+        assert!(rounds_to(s.p, p, pu), "{name}: P* = {} vs {p}", s.p);
+        assert!(rounds_to(s.u, u, uu), "{name}: u* = {} vs {u}", s.u);
+        // Star densities, 5 significant digits (sampled just either side of the contact).
+        let sol = ExactSolution::new(l, r, G14).unwrap();
+        let eps = 1e-9 * (1.0 + s.u.abs());
+        let (dl, dr) = (sol.sample(s.u - eps).rho, sol.sample(s.u + eps).rho);
+        // Toro prints 5 decimals below 10 and 4 above.
+        let du = |x: f64| if x < 10.0 { 1e-5 } else { 1e-4 };
+        assert!(
+            rounds_to(dl, rho_l, du(rho_l)),
+            "{name}: rho*L = {dl} vs {rho_l}"
+        );
+        assert!(
+            rounds_to(dr, rho_r, du(rho_r)),
+            "{name}: rho*R = {dr} vs {rho_r}"
+        );
+    }
+}
+
+#[test]
+fn exact_123_velocity_is_zero_by_symmetry() {
+    let s = Exact::default()
+        .solve(&st(1.0, -2.0, 0.4), &st(1.0, 2.0, 0.4), G14)
+        .unwrap();
+    assert_eq!(s.u, 0.0);
+}
+
+#[test]
+fn van_leer_is_exact_for_two_shocks() {
+    // Colliding flows and a symmetric collision: both waves are shocks, where the two-shock
+    // approximation is exact once converged (default 6 steps, tol 1e-6).
+    let cases = [
+        (
+            st(5.99924, 19.5975, 460.894),
+            st(5.99242, -6.19633, 46.0950),
+        ),
+        (st(1.0, 2.0, 1.0), st(1.0, -2.0, 1.0)),
+        (st(0.3, 10.0, 0.01), st(2.0, -1.0, 3.0)),
+    ];
+    for (l, r) in cases {
+        let e = Exact::default().solve(&l, &r, G14).unwrap();
+        let v = VanLeer::default().solve(&l, &r, G14).unwrap();
+        assert!((v.p - e.p).abs() / e.p < 1e-6, "{v:?} vs {e:?}");
+        assert!(
+            (v.u - e.u).abs() < 1e-6 * (l.u.abs() + r.u.abs() + sound(&l, G14)),
+            "{v:?} vs {e:?}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Invariances, for every solver.
+
+fn uniform_returns_itself<T: Real, S: RiemannSolver<T>>(solver: S) {
+    let tol = 4.0 * T::eps().to_f64();
+    for &(rho, p, u) in &[
+        (1.0, 1.0, 0.0),
+        (1e-3, 5e2, -7.0),
+        (3e3, 2e-4, 0.3),
+        (0.7, 0.9, 1e3),
+    ] {
+        for &g in &[1.4, 5.0 / 3.0, 1.1] {
+            let s: State<T> = st(rho, u, p);
+            let out = solver.solve(&s, &s, T::c(g)).unwrap();
+            let (ps, us) = (out.p.to_f64(), out.u.to_f64());
+            let (p, u) = (s.p.to_f64(), s.u.to_f64());
+            assert!(
+                (ps - p).abs() <= tol * p,
+                "{}: P* = {ps} vs {p}",
+                solver.name()
+            );
+            assert!(
+                (us - u).abs() <= tol * u.abs(),
+                "{}: u* = {us} vs {u}",
+                solver.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn uniform_state_returns_itself() {
+    uniform_returns_itself::<f64, _>(Exact::default());
+    uniform_returns_itself::<f64, _>(VanLeer::default());
+    uniform_returns_itself::<f64, _>(Hllc);
+    uniform_returns_itself::<f64, _>(Acoustic);
+    uniform_returns_itself::<f32, _>(Exact::default());
+    uniform_returns_itself::<f32, _>(VanLeer::default());
+    uniform_returns_itself::<f32, _>(Hllc);
+    uniform_returns_itself::<f32, _>(Acoustic);
+}
+
+/// Swapping the sides and negating velocities gives the same P* and −u*, bit for bit.
+fn mirror_prop<S: RiemannSolver<f64> + RiemannSolver<f32>>(solver: S, pair: &Pair) -> bool {
+    let (l, r, g) = (pair.l, pair.r, pair.gamma);
+    let a: Result<Star<f64>, _> = solver.solve(&l, &r, g);
+    let b: Result<Star<f64>, _> = solver.solve(&mirror(&r), &mirror(&l), g);
+    let (l32, r32) = (to32(&l), to32(&r));
+    let a32: Result<Star<f32>, _> = solver.solve(&l32, &r32, g as f32);
+    let b32: Result<Star<f32>, _> = solver.solve(&mirror(&r32), &mirror(&l32), g as f32);
+    let ok64 = match (a, b) {
+        (Ok(a), Ok(b)) => a.p == b.p && a.u == -b.u,
+        (a, b) => a == b,
+    };
+    let ok32 = match (a32, b32) {
+        (Ok(a), Ok(b)) => a.p == b.p && a.u == -b.u,
+        (a, b) => a == b,
+    };
+    ok64 && ok32
+}
+
+#[test]
+fn mirror_symmetry_is_exact_for_every_solver() {
+    fn prop(pair: Pair) -> bool {
+        mirror_prop(Exact::default(), &pair)
+            && mirror_prop(VanLeer::default(), &pair)
+            && mirror_prop(Hllc, &pair)
+            && mirror_prop(Acoustic, &pair)
+    }
+    qc(5000).quickcheck(prop as fn(Pair) -> bool);
+}
+
+#[test]
+fn approximate_solvers_are_finite_and_nonnegative() {
+    fn check<S: RiemannSolver<f64> + RiemannSolver<f32>>(s: S, pair: &Pair) -> bool {
+        let a: Star<f64> = s.solve(&pair.l, &pair.r, pair.gamma).unwrap();
+        let b: Star<f32> = s
+            .solve(&to32(&pair.l), &to32(&pair.r), pair.gamma as f32)
+            .unwrap();
+        a.p >= 0.0
+            && a.p.is_finite()
+            && a.u.is_finite()
+            && b.p >= 0.0
+            && b.p.is_finite()
+            && b.u.is_finite()
+    }
+    fn prop(pair: Pair) -> bool {
+        check(VanLeer::default(), &pair) && check(Hllc, &pair) && check(Acoustic, &pair)
+    }
+    qc(5000).quickcheck(prop as fn(Pair) -> bool);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The exact solver satisfies its equations.
+
+#[test]
+fn exact_star_satisfies_pressure_equation() {
+    fn prop(pair: Pair) -> TestResult {
+        let (l, r, g) = (pair.l, pair.r, pair.gamma);
+        if is_vacuum(&l, &r, g) {
+            return TestResult::discard();
+        }
+        let s = Exact::default().solve(&l, &r, g).unwrap();
+        let (fl, dfl) = f_k(s.p, &l, g);
+        let (fr, dfr) = f_k(s.p, &r, g);
+        let f = fl + fr + (r.u - l.u);
+        // Residual as the Newton step it implies (relative to P*), or at round-off in f.
+        let newton = (f / (dfl + dfr)).abs() / s.p;
+        let roundoff = f.abs() <= 1e-13 * (fl.abs() + fr.abs() + (r.u - l.u).abs());
+        let u_rel = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
+        let vscale = l.u.abs() + r.u.abs() + sound(&l, g) + sound(&r, g);
+        let ok =
+            (newton <= 1e-10 || roundoff) && (s.u - u_rel).abs() <= 1e-10 * vscale && s.p > 0.0;
+        if !ok {
+            eprintln!(
+                "{pair:?}: {s:?} newton {newton:e} f {f:e} du* {:e}",
+                s.u - u_rel
+            );
+        }
+        TestResult::from_bool(ok)
+    }
+    qc(5000).quickcheck(prop as fn(Pair) -> TestResult);
+}
+
+#[test]
+fn exact_f32_converges_and_matches_f64() {
+    // f32 must converge (to max(tol, ε_f32) or round-off) and agree with f64 to 2e-4 relative on
+    // this wide random set; near-vacuum and 8-decade pressure ratios lose digits in f32.
+    fn prop(pair: Pair) -> TestResult {
+        let (l, r, g) = (pair.l, pair.r, pair.gamma);
+        if is_vacuum(&l, &r, g) {
+            return TestResult::discard();
+        }
+        let a = Exact::default().solve(&l, &r, g).unwrap();
+        let b = match Exact::default().solve(&to32(&l), &to32(&r), g as f32) {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("{pair:?}: {e}");
+                return TestResult::failed();
+            }
+        };
+        let vscale = l.u.abs() + r.u.abs() + sound(&l, g) + sound(&r, g);
+        let pscale = a.p + 1e-3 * l.p.min(r.p);
+        let ok =
+            (b.p as f64 - a.p).abs() <= 2e-4 * pscale && (b.u as f64 - a.u).abs() <= 2e-4 * vscale;
+        if !ok {
+            eprintln!("{pair:?}: {a:?} vs {b:?}");
+        }
+        TestResult::from_bool(ok)
+    }
+    qc(5000).quickcheck(prop as fn(Pair) -> TestResult);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vacuum, failures, bad input.
+
+#[test]
+fn vacuum_generation_returns_documented_result() {
+    let g = G14;
+    let (l, r) = (st(1.0, -5.0, 0.4), st(0.5, 6.0, 0.1));
+    assert!(is_vacuum(&l, &r, g));
+    let (s, it) = Exact::default().solve_counted(&l, &r, g).unwrap();
+    let front_l = l.u + 2.0 * sound(&l, g) / (g - 1.0);
+    let front_r = r.u - 2.0 * sound(&r, g) / (g - 1.0);
+    assert_eq!(s.p, 0.0);
+    assert!((s.u - 0.5 * (front_l + front_r)).abs() < 1e-14);
+    assert_eq!(it, 0);
+    // Approaching the vacuum limit from the non-vacuum side, P* → 0 and u* → the same value.
+    let (l, r) = (st(1.0, 0.0, 1.0), st(0.3, 0.0, 0.2));
+    let crit = 2.0 * (sound(&l, g) + sound(&r, g)) / (g - 1.0);
+    let near = Exact::default()
+        .solve(
+            &l,
+            &State {
+                u: crit * (1.0 - 1e-6),
+                ..r
+            },
+            g,
+        )
+        .unwrap();
+    let at = Exact::default()
+        .solve(&l, &State { u: crit, ..r }, g)
+        .unwrap();
+    assert_eq!(at.p, 0.0);
+    assert!(near.p > 0.0 && near.p < 1e-30, "{near:?}");
+    assert!((near.u - at.u).abs() < 1e-5 * crit, "{near:?} vs {at:?}");
+}
+
+#[test]
+fn exact_reports_non_convergence() {
+    let (l, r) = (st(1.0, 0.0, 1000.0), st(1.0, 0.0, 0.01));
+    for max_iter in [0, 1, 2] {
+        let e = Exact {
+            max_iter,
+            ..Exact::default()
+        }
+        .solve(&l, &r, G14);
+        match e {
+            Err(RiemannFailure::NoConvergence {
+                iterations,
+                residual,
+            }) => {
+                assert_eq!(iterations, max_iter);
+                assert!(residual > 1e-10, "{residual}");
+            }
+            other => panic!("max_iter {max_iter}: {other:?}"),
+        }
+    }
+    let msg = Exact {
+        max_iter: 1,
+        ..Exact::default()
+    }
+    .solve(&l, &r, G14)
+    .unwrap_err()
+    .to_string();
+    assert!(msg.contains("did not converge in 1"), "{msg}");
+    assert!(Exact::default().solve(&l, &r, G14).is_ok());
+}
+
+#[test]
+fn bad_input_is_rejected_by_every_solver() {
+    fn check<S: RiemannSolver<f64>>(s: S) {
+        let good = st(1.0, 0.0, 1.0);
+        let bad = [
+            st(f64::NAN, 0.0, 1.0),
+            st(-1.0, 0.0, 1.0),
+            st(0.0, 0.0, 1.0),
+            st(1.0, 0.0, 0.0),
+            st(1.0, 0.0, -1.0),
+            st(1.0, 0.0, f64::NAN),
+            st(1.0, 0.0, f64::INFINITY),
+            st(f64::INFINITY, 0.0, 1.0),
+            st(1.0, f64::NAN, 1.0),
+            st(1.0, f64::NEG_INFINITY, 1.0),
+        ];
+        for b in bad {
+            assert_eq!(
+                s.solve(&b, &good, G14),
+                Err(RiemannFailure::NonPhysicalInput),
+                "{} {b:?}",
+                s.name()
+            );
+            assert_eq!(
+                s.solve(&good, &b, G14),
+                Err(RiemannFailure::NonPhysicalInput),
+                "{} {b:?}",
+                s.name()
+            );
+        }
+        for g in [1.0, 0.5, f64::NAN, f64::INFINITY] {
+            assert_eq!(
+                s.solve(&good, &good, g),
+                Err(RiemannFailure::NonPhysicalInput),
+                "{} γ={g}",
+                s.name()
+            );
+        }
+        assert!(s.solve(&good, &good, G14).is_ok());
+    }
+    check(Exact::default());
+    check(VanLeer::default());
+    check(Hllc);
+    check(Acoustic);
+    assert!(ExactSolution::new(st(0.0, 0.0, 1.0), st(1.0, 0.0, 1.0), G14).is_err());
+    assert!(!RiemannFailure::NonPhysicalInput.to_string().is_empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Approximate solvers against exact.
+
+/// Wave strength ε = max_K |P* − P_K|/P_K of the exact solution.
+fn strength(l: &State<f64>, r: &State<f64>, p: f64) -> f64 {
+    ((p - l.p).abs() / l.p).max((p - r.p).abs() / r.p)
+}
+
+#[test]
+fn approximate_solvers_agree_on_weak_waves() {
+    // All three are exact to first order in ε and the exact shock and rarefaction curves agree
+    // to second order, so the errors are O(ε²): |ΔP*| ≤ K ε² P*, |Δu*| ≤ K ε² (P_L/C_L + P_R/C_R)
+    // (a pressure error δP moves u* by ~δP/C). The leading coefficient of the linearised
+    // solvers is the curvature of the wave curves, (γ+1)/(4γ) ≤ ½ per wave; measured worst cases
+    // over this generator (test `weak_wave_error_coefficients`): K_P = 0.50, K_u = 0.13 (acoustic,
+    // HLLC), 0.0017, 0.0008 (van Leer: shocks exact, rarefactions O(ε³)). K = 1 is asserted,
+    // which for ε < 0.1 bounds the relative P* error by 1%.
+    fn prop(w: WeakPair) -> TestResult {
+        let (l, r, g) = (w.l, w.r, w.gamma);
+        let e = Exact::default().solve(&l, &r, g).unwrap();
+        let eps = strength(&l, &r, e.p);
+        if eps >= 0.1 {
+            return TestResult::discard();
+        }
+        let uscale = l.p / (g * l.p * l.rho).sqrt() + r.p / (g * r.p * r.rho).sqrt();
+        let k = eps * eps;
+        let mut ok = true;
+        for (name, s) in [
+            ("van_leer", VanLeer::default().solve(&l, &r, g).unwrap()),
+            ("hllc", Hllc.solve(&l, &r, g).unwrap()),
+            ("acoustic", Acoustic.solve(&l, &r, g).unwrap()),
+        ] {
+            let (dp, du) = ((s.p - e.p).abs() / e.p, (s.u - e.u).abs() / uscale);
+            if dp > k || du > k {
+                eprintln!(
+                    "{name}: eps {eps:.3e}: dP {:.3} du {:.3} (units of eps^2)",
+                    dp / (eps * eps),
+                    du / (eps * eps)
+                );
+                ok = false;
+            }
+        }
+        TestResult::from_bool(ok)
+    }
+    qc(5000).quickcheck(prop as fn(WeakPair) -> TestResult);
+}
+
+#[test]
+fn weak_wave_error_coefficients() {
+    // Deterministic sweep reporting max error / ε² (the K of the test above) for the record.
+    let mut g = Gen::new(100);
+    let mut kmax = [[0.0f64; 2]; 3];
+    let mut n = 0;
+    while n < 20000 {
+        let w = WeakPair::arbitrary(&mut g);
+        let (l, r, gm) = (w.l, w.r, w.gamma);
+        let e = Exact::default().solve(&l, &r, gm).unwrap();
+        let eps = strength(&l, &r, e.p);
+        if !(1e-4..0.1).contains(&eps) {
+            continue;
+        }
+        n += 1;
+        let uscale = l.p / (gm * l.p * l.rho).sqrt() + r.p / (gm * r.p * r.rho).sqrt();
+        let sols = [
+            VanLeer::default().solve(&l, &r, gm).unwrap(),
+            Hllc.solve(&l, &r, gm).unwrap(),
+            Acoustic.solve(&l, &r, gm).unwrap(),
+        ];
+        for (k, s) in kmax.iter_mut().zip(sols) {
+            k[0] = k[0].max((s.p - e.p).abs() / e.p / (eps * eps));
+            k[1] = k[1].max((s.u - e.u).abs() / uscale / (eps * eps));
+        }
+    }
+    println!(
+        "weak-wave K (P, u): van_leer {:?} hllc {:?} acoustic {:?}",
+        kmax[0], kmax[1], kmax[2]
+    );
+    for k in kmax {
+        assert!(k[0] < 0.55 && k[1] < 0.15, "{kmax:?}");
+    }
+    // van Leer is third order: its coefficients are far smaller.
+    assert!(kmax[0][0] < 0.01 && kmax[0][1] < 0.01, "{kmax:?}");
+}
+
+/// Errors on strong problems: (problem, [(solver, rel P* err, rel u* err)]).
+#[allow(clippy::type_complexity)]
+fn strong_errors() -> Vec<(&'static str, Vec<(&'static str, f64, f64)>)> {
+    let mut problems: Vec<(&'static str, State<f64>, State<f64>)> =
+        toro().into_iter().map(|t| (t.0, t.1, t.2)).collect();
+    problems.push(("strong_rarefaction", st(1.0, 0.0, 1.0), st(1.0, 3.0, 1.0)));
+    let mut out = Vec::new();
+    for (name, l, r) in problems {
+        let e = Exact::default().solve(&l, &r, G14).unwrap();
+        let scale = if e.u.abs() > 1e-12 {
+            e.u.abs()
+        } else {
+            sound(&l, G14)
+        };
+        let errs = [
+            ("van_leer", VanLeer::default().solve(&l, &r, G14).unwrap()),
+            ("hllc", Hllc.solve(&l, &r, G14).unwrap()),
+            ("acoustic", Acoustic.solve(&l, &r, G14).unwrap()),
+        ]
+        .into_iter()
+        .map(|(n, s)| (n, (s.p - e.p).abs() / e.p, (s.u - e.u).abs() / scale))
+        .collect();
+        out.push((name, errs));
+    }
+    out
+}
+
+#[test]
+fn error_table() {
+    // The table in the `gsph::riemann` docs (3 digits); each entry is guarded at its documented
+    // value + 1% so that a change in a solver shows up here. Order: van Leer, HLLC, acoustic.
+    let documented: &[(&str, [(f64, f64); 3])] = &[
+        ("sod", [(4.08e-4, 4.15e-4), (0.187, 0.313), (0.372, 0.262)]),
+        ("123", [(1.0, 0.0), (1.0, 0.0), (1.0, 0.0)]),
+        (
+            "blast_left",
+            [(1.41e-3, 7.06e-4), (0.142, 0.176), (0.993, 0.359)],
+        ),
+        (
+            "blast_right",
+            [(1.41e-3, 7.06e-4), (0.142, 0.176), (0.978, 0.350)],
+        ),
+        (
+            "colliding",
+            [(1e-15, 1e-15), (0.243, 0.0985), (0.686, 1.13)],
+        ),
+        (
+            "strong_rarefaction",
+            [(0.0700, 0.0), (1.0, 0.0), (1.0, 0.0)],
+        ),
+    ];
+    let errs = strong_errors();
+    println!(
+        "| problem | van Leer P* | van Leer u* | HLLC P* | HLLC u* | acoustic P* | acoustic u* |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    assert_eq!(errs.len(), documented.len());
+    for (name, e) in &errs {
+        print!("| {name} ");
+        for (_, p, u) in e {
+            print!("| {p:.2e} | {u:.2e} ");
+        }
+        println!("|");
+    }
+    for (name, doc) in documented {
+        let e = &errs.iter().find(|x| x.0 == *name).unwrap().1;
+        for (i, (dp, du)) in doc.iter().enumerate() {
+            assert!(
+                e[i].1 <= 1.01 * dp + 1e-15 && e[i].2 <= 1.01 * du + 1e-15,
+                "{name} {}: {:?}",
+                e[i].0,
+                e[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_iteration_counts() {
+    let count = |set: &[(State<f64>, State<f64>, f64)]| {
+        let its: Vec<u32> = set
+            .iter()
+            .map(|(l, r, g)| Exact::default().solve_counted(l, r, *g).unwrap().1)
+            .collect();
+        let its32: Vec<u32> = set
+            .iter()
+            .map(|(l, r, g)| {
+                Exact::default()
+                    .solve_counted(&to32(l), &to32(r), *g as f32)
+                    .unwrap()
+                    .1
+            })
+            .collect();
+        let mean = |v: &[u32]| v.iter().sum::<u32>() as f64 / v.len() as f64;
+        (
+            mean(&its),
+            *its.iter().max().unwrap(),
+            mean(&its32),
+            *its32.iter().max().unwrap(),
+        )
+    };
+    let mut g = Gen::new(100);
+    let weak: Vec<_> = (0..5000)
+        .map(|_| WeakPair::arbitrary(&mut g))
+        .map(|w| (w.l, w.r, w.gamma))
+        .collect();
+    let mixed: Vec<_> = (0..5000)
+        .map(|_| Pair::arbitrary(&mut g))
+        .map(|w| (w.l, w.r, w.gamma))
+        .collect();
+    let (wm, wx, wm32, wx32) = count(&weak);
+    let (mm, mx, mm32, mx32) = count(&mixed);
+    println!("exact Newton steps, weak: mean {wm:.2} max {wx} (f32 mean {wm32:.2} max {wx32})");
+    println!("exact Newton steps, mixed: mean {mm:.2} max {mx} (f32 mean {mm32:.2} max {mx32})");
+    assert!(wm <= 3.5 && mm <= 5.0 && wx <= 8 && mx <= 15 && wm32 <= 3.5 && mm32 <= 5.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// f32 and f64 agree.
+
+#[test]
+fn f32_matches_f64_on_problem_set() {
+    // f32 has ε = 1.2e-7; the star state is a well-conditioned function of the inputs on these
+    // problems (condition number ≲ 10), so 1e-5 relative is asserted for P* and for u* relative
+    // to the velocity scale |u_L| + |u_R| + c_L + c_R (u* itself is 0 for the 123 problem).
+    let mut set: Vec<(State<f64>, State<f64>)> = toro().into_iter().map(|t| (t.1, t.2)).collect();
+    set.push((st(1.0, 0.0, 1.0), st(1.0, 3.0, 1.0)));
+    set.push((st(2.0, 0.5, 1.5), st(1.8, 0.4, 1.4)));
+    set.push((st(1e3, -1.0, 1e-2), st(1e-2, 1.0, 1e2)));
+    fn both<S: RiemannSolver<f64> + RiemannSolver<f32>>(s: S, l: &State<f64>, r: &State<f64>) {
+        let a: Star<f64> = s.solve(l, r, G14).unwrap();
+        let b: Star<f32> = s.solve(&to32(l), &to32(r), G14 as f32).unwrap();
+        let vs = l.u.abs() + r.u.abs() + sound(l, G14) + sound(r, G14);
+        let ps = a.p.max(1e-6 * l.p.max(r.p));
+        assert!(
+            (b.p as f64 - a.p).abs() <= 1e-5 * ps,
+            "{}: {a:?} vs {b:?}",
+            RiemannSolver::<f64>::name(&s)
+        );
+        assert!(
+            (b.u as f64 - a.u).abs() <= 1e-5 * vs,
+            "{}: {a:?} vs {b:?}",
+            RiemannSolver::<f64>::name(&s)
+        );
+    }
+    for (l, r) in &set {
+        both(Exact::default(), l, r);
+        both(VanLeer::default(), l, r);
+        both(Hllc, l, r);
+        both(Acoustic, l, r);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sampled exact solution.
+
+#[test]
+fn sod_profile_at_t_0_2() {
+    let (t, x0, g) = (0.2, 0.5, G14);
+    let sol = ExactSolution::new(st(1.0, 0.0, 1.0), st(0.125, 0.0, 0.1), g).unwrap();
+    let at = |x: f64| sol.sample((x - x0) / t);
+    let cl = 1.4f64.sqrt();
+    let head = x0 - cl * t;
+    let [(lh, lt), (rh, rt)] = sol.wave_speeds();
+    // Tail of the fan u* − c*_L with c*_L from the published star values (5 digits).
+    let c_star_l = (g * 0.30313 / 0.42632f64).sqrt();
+    assert!((lt - (0.92745 - c_star_l)).abs() < 2e-5, "{lt}");
+    let tail = x0 + lt * t;
+    let contact = x0 + sol.star().u * t;
+    let shock = x0 + 1.75216 * t;
+    let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol;
+    // Undisturbed states outside the waves.
+    assert_eq!(at(head - 1e-6), st(1.0, 0.0, 1.0));
+    assert_eq!(at(shock + 1e-4), st(0.125, 0.0, 0.1));
+    // Inside the fan, just behind the head: continuous, below the left state.
+    let h = at(head + 1e-6);
+    assert!(h.rho < 1.0 && h.rho > 0.9999 && h.u > 0.0 && h.u < 1e-5);
+    // Star regions (5-digit published values).
+    let sl = at(0.5 * (tail + contact));
+    let sr = at(0.5 * (contact + shock));
+    assert!(
+        close(sl.rho, 0.42632, 5e-6) && close(sr.rho, 0.26557, 5e-6),
+        "{sl:?} {sr:?}"
+    );
+    assert!(close(sl.p, 0.30313, 5e-6) && close(sr.p, 0.30313, 5e-6));
+    assert!(close(sl.u, 0.92745, 5e-6) && sl.u == sr.u);
+    // Shock position 0.5 + 1.75216 t (5 digits), rarefaction tail and head.
+    assert!(at(shock - 2e-5).rho > 0.26 && at(shock + 2e-5).rho == 0.125);
+    assert!(at(tail - 1e-6).rho > 0.42632 && close(at(tail + 1e-6).rho, 0.42632, 5e-6));
+    assert!(close(lh, -cl, 1e-14) && rh == rt && close(rh, 1.75216, 5e-6));
+    // Toro's fan formula at the midpoint of the fan.
+    let xi = 0.5 * (lh + lt);
+    let f = sol.sample(xi);
+    let u = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * 0.0 + xi);
+    let c = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * (0.0 - xi));
+    assert!(close(f.u, u, 1e-14) && close(f.rho, (c / cl).powf(2.0 / (g - 1.0)), 1e-14));
+    // ξ = 0 (the state a Godunov flux would use) lies in the star-left region for Sod.
+    assert_eq!(sol.sample(0.0), sl);
+}
+
+/// ∫ q dx over [−L, L] at t = 1 by Gauss–Legendre (5 points) on cells split at every wave edge,
+/// so that the integrand is smooth on each cell: (mass, momentum, energy).
+fn integrals(sol: &ExactSolution<f64>, g: f64, half_width: f64) -> [f64; 3] {
+    let [(a, b), (c, d)] = sol.wave_speeds();
+    let mut edges = [-half_width, a, b, sol.star().u, c, d, half_width];
+    edges.sort_by(|x, y| x.partial_cmp(y).unwrap());
+    let nodes = [
+        0.0,
+        -0.5384693101056831,
+        0.5384693101056831,
+        -0.906179845938664,
+        0.906179845938664,
+    ];
+    let weights = [
+        0.5688888888888889,
+        0.47862867049936647,
+        0.47862867049936647,
+        0.2369268850561891,
+        0.2369268850561891,
+    ];
+    let mut sum = [0.0; 3];
+    for w in edges.windows(2) {
+        let n = 64;
+        let hcell = (w[1] - w[0]) / n as f64;
+        for k in 0..n {
+            let mid = w[0] + (k as f64 + 0.5) * hcell;
+            for (x, wt) in nodes.iter().zip(weights) {
+                let s = sol.sample(mid + 0.5 * hcell * x);
+                let q = [
+                    s.rho,
+                    s.rho * s.u,
+                    0.5 * s.rho * s.u * s.u + s.p / (g - 1.0),
+                ];
+                for i in 0..3 {
+                    sum[i] += 0.5 * hcell * wt * q[i];
+                }
+            }
+        }
+    }
+    sum
+}
+
+#[test]
+fn sampled_profile_conserves_mass_momentum_energy() {
+    // At t = 1 over [−L, L] (wider than all waves): mass and energy are their initial values,
+    // momentum gains (P_L + ρ_L u_L² − P_R − ρ_R u_R²)·t through the boundaries, and energy gains
+    // the boundary energy fluxes u(E + P). Includes generated vacuum and the 123 problem.
+    let g = G14;
+    let mut cases: Vec<(State<f64>, State<f64>)> = toro().into_iter().map(|t| (t.1, t.2)).collect();
+    cases.push((st(1.0, -5.0, 0.4), st(0.5, 6.0, 0.1)));
+    cases.push((st(1.0, 0.0, 1.0), st(0.3, 6.5, 0.2)));
+    for (l, r) in cases {
+        let sol = ExactSolution::new(l, r, g).unwrap();
+        let [(a, _), (c, _)] = sol.wave_speeds();
+        let big = 2.0 * a.abs().max(c.abs()) + 1.0;
+        let [m, mom, en] = integrals(&sol, g, big);
+        let e = |s: &State<f64>| 0.5 * s.rho * s.u * s.u + s.p / (g - 1.0);
+        let m0 = big * (l.rho + r.rho) - (r.rho * r.u - l.rho * l.u);
+        let mom0 = big * (l.rho * l.u + r.rho * r.u) + (l.p + l.rho * l.u * l.u)
+            - (r.p + r.rho * r.u * r.u);
+        let en0 = big * (e(&l) + e(&r)) + l.u * (e(&l) + l.p) - r.u * (e(&r) + r.p);
+        let rel = |x: f64, y: f64, s: f64| (x - y).abs() / s;
+        let ms = big * (l.rho + r.rho);
+        let ps = big * (l.rho * (l.u.abs() + sound(&l, g)) + r.rho * (r.u.abs() + sound(&r, g)))
+            + l.p
+            + r.p;
+        let es = big * (e(&l) + e(&r)) + en0.abs();
+        assert!(rel(m, m0, ms) < 1e-10, "{l:?} {r:?}: mass {m} vs {m0}");
+        assert!(
+            rel(mom, mom0, ps) < 1e-10,
+            "{l:?} {r:?}: momentum {mom} vs {mom0}"
+        );
+        assert!(
+            rel(en, en0, es) < 1e-10,
+            "{l:?} {r:?}: energy {en} vs {en0}"
+        );
+    }
+}
+
+#[test]
+fn vacuum_profile_has_empty_gap() {
+    let g = G14;
+    let (l, r) = (st(1.0, -5.0, 0.4), st(0.5, 6.0, 0.1));
+    let sol = ExactSolution::new(l, r, g).unwrap();
+    let front_l = l.u + 2.0 * sound(&l, g) / (g - 1.0);
+    let front_r = r.u - 2.0 * sound(&r, g) / (g - 1.0);
+    let [(lh, lt), (rh, rt)] = sol.wave_speeds();
+    assert!((lt - front_l).abs() < 1e-14 && (rt - front_r).abs() < 1e-14);
+    assert!((lh - (l.u - sound(&l, g))).abs() < 1e-14 && (rh - (r.u + sound(&r, g))).abs() < 1e-14);
+    let mid = sol.sample(0.5 * (front_l + front_r));
+    assert_eq!((mid.rho, mid.p), (0.0, 0.0));
+    // Density falls continuously to 0 at each front.
+    assert!(sol.sample(front_l - 1e-6).rho < 1e-10 && sol.sample(front_l - 1e-6).rho > 0.0);
+    assert!(sol.sample(front_r + 1e-6).rho < 1e-10 && sol.sample(front_r + 1e-6).rho > 0.0);
+    assert_eq!(sol.sample(lh - 1e-9), l);
+    assert_eq!(sol.sample(rh + 1e-9), r);
+}
