@@ -1,0 +1,4 @@
+//! Numerical reproductions of the figures of Cha, Inutsuka & Nayakshin (2010), "Kelvin-Helmholtz
+//! instabilities with Godunov SPH", with gsph. One module per figure; the binary runs them all.
+
+pub mod plot;
