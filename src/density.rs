@@ -58,7 +58,22 @@ pub fn compute_density<T: Real, const D: usize, K: Kernel<T>>(
     nb: &mut Neighbours<T, D>,
     mode: HMode,
 ) -> Result<()> {
+    compute_density_dh(kernel, eos, domain, particles, nb, mode, &mut Vec::new())
+}
+
+/// [`compute_density`] that also returns ∂ρ_i/∂h_i at fixed positions (for grad-h terms:
+/// Ω_i = 1 + h_i/(D ρ_i) ∂ρ_i/∂h_i).
+pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
+    kernel: &K,
+    eos: &IdealGas<T>,
+    domain: &Domain<T, D>,
+    particles: &mut Particles<T, D>,
+    nb: &mut Neighbours<T, D>,
+    mode: HMode,
+    drho_dh: &mut Vec<T>,
+) -> Result<()> {
     let support = kernel.support();
+    drho_dh.resize(particles.len(), T::zero());
     match mode {
         HMode::Fixed => {
             nb.build(domain, &particles.x, &particles.h, support, Reach::Gather)?;
@@ -67,9 +82,10 @@ pub fn compute_density<T: Real, const D: usize, K: Kernel<T>>(
             particles
                 .rho
                 .par_iter_mut()
+                .zip(drho_dh.par_iter_mut())
                 .enumerate()
-                .for_each(|(i, rho)| {
-                    *rho = density_sum(kernel, nbr, x, m, i, h[i]).0;
+                .for_each(|(i, (rho, dh))| {
+                    (*rho, *dh) = density_sum(kernel, nbr, x, m, i, h[i]);
                 });
         }
         HMode::Adaptive { eta, tol, max_iter } => {
@@ -100,7 +116,7 @@ pub fn compute_density<T: Real, const D: usize, K: Kernel<T>>(
                 )?;
                 let (x, m) = (&particles.x, &particles.m);
                 let nbr = &*nb;
-                let results: Vec<Result<(T, T, bool)>> = particles
+                let results: Vec<Result<(T, T, T, bool)>> = particles
                     .h
                     .par_iter()
                     .enumerate()
@@ -121,9 +137,10 @@ pub fn compute_density<T: Real, const D: usize, K: Kernel<T>>(
                     .collect();
                 let mut grow = false;
                 for (i, r) in results.into_iter().enumerate() {
-                    let (h, rho, clamped) = r?;
+                    let (h, rho, dh, clamped) = r?;
                     particles.h[i] = h;
                     particles.rho[i] = rho;
+                    drho_dh[i] = dh;
                     grow |= clamped;
                 }
                 if !grow {
@@ -202,7 +219,7 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     (rho, drho)
 }
 
-/// Safeguarded Newton iteration for h_i. Returns (h, ρ, clamped): `clamped` when the solution
+/// Safeguarded Newton iteration for h_i. Returns (h, ρ, ∂ρ/∂h, clamped): `clamped` when the solution
 /// lies beyond `h_cap`, the largest h the current list can serve.
 #[allow(clippy::too_many_arguments)]
 fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
@@ -216,7 +233,7 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
     eta: T,
     tol: T,
     max_iter: u32,
-) -> Result<(T, T, bool)> {
+) -> Result<(T, T, T, bool)> {
     let dim = T::c(D as f64);
     let target = |h: T| m[i] * (eta / h).powi(D as i32);
     let mut h = h0.min(h_cap);
@@ -232,7 +249,7 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
             lo = h;
             if h >= h_cap {
                 // The solution lies beyond the searched range.
-                return Ok((h_cap, rho, true));
+                return Ok((h_cap, rho, drho, true));
             }
         } else {
             hi = h;
@@ -242,8 +259,8 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
         if df > T::zero() {
             let newton = h - f / df;
             if (newton - h).abs() <= tol * h && newton <= h_cap {
-                let (rho, _) = density_sum(kernel, nb, x, m, i, newton);
-                return Ok((newton, rho, false));
+                let (rho, drho) = density_sum(kernel, nb, x, m, i, newton);
+                return Ok((newton, rho, drho, false));
             }
         }
         // Safeguarded step: Newton within a factor 1.5 and inside the bracket, else bisection
@@ -262,8 +279,8 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
             };
         }
         if hi_known && (hi - lo) <= tol * lo {
-            let (rho, _) = density_sum(kernel, nb, x, m, i, next);
-            return Ok((next, rho, false));
+            let (rho, drho) = density_sum(kernel, nb, x, m, i, next);
+            return Ok((next, rho, drho, false));
         }
         h = next.min(h_cap);
     }

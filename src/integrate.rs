@@ -7,7 +7,14 @@
 //! 4. v^{n+½} = v^n + ½Δt a^n, v^{n+1} = v^n + Δt a^n, u^{n+1} = u^n + Δt (du/dt)^n,
 //!    x^{n+1} = x^n + Δt v^{n+½}, then the boundaries (wrap, reflect).
 //!
-//! The kinetic energy changes by exactly Δt Σ m a·v^{n+½}, so schemes whose pair terms are
+//! Schemes may ask for kick–drift–kick leapfrog instead ([`Integrator::Kdk`], the default of
+//! standard SPH, whose energy equation is written with v^n): v^{n+½} = v^n + ½Δt a^n,
+//! u^{n+½} = u^n + ½Δt (du/dt)^n, x^{n+1} = x^n + Δt v^{n+½}; the forces at x^{n+1} are evaluated
+//! with the predicted v^{n+½} + ½Δt a^n and u^{n+½} + ½Δt (du/dt)^n; then
+//! v^{n+1} = v^{n+½} + ½Δt a^{n+1}, u^{n+1} = u^{n+½} + ½Δt (du/dt)^{n+1}. It is second order in
+//! time with one force evaluation per step, like the I02 step.
+//!
+//! With the I02 step the kinetic energy changes by exactly Δt Σ m a·v^{n+½}, so schemes whose pair terms are
 //! antisymmetric and whose energy equation uses v^{n+½} (GSPH, CW03) conserve total energy to
 //! round-off. A step that produces a non-finite value or a non-positive energy, or a Δt below
 //! `dt_min`, returns an error naming the particle, step and time; the state before that step
@@ -23,6 +30,15 @@ use crate::neighbours::{Neighbours, Reach};
 use crate::particles::{Particles, apply};
 use crate::real::Real;
 use crate::scheme::{Ctx, Derivatives, ForceScheme};
+
+/// Time integrator a scheme is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// I02's single-evaluation step, energy equations with v^{n+½} (GSPH, CW03).
+    I02,
+    /// Kick–drift–kick leapfrog (standard SPH).
+    Kdk,
+}
 
 /// Run parameters of the driver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,6 +87,10 @@ pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     nb_density: Neighbours<T, D>,
     nb_force: Neighbours<T, D>,
     saved: Option<Particles<T, D>>,
+    /// Whether `derivatives` belong to the current positions (KDK reuses them).
+    evaluated: bool,
+    half_v: Vec<SVector<T, D>>,
+    half_u: Vec<T>,
 }
 
 impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
@@ -110,6 +130,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             nb_density: Neighbours::new(),
             nb_force: Neighbours::new(),
             saved: None,
+            evaluated: false,
+            half_v: Vec::new(),
+            half_u: Vec::new(),
         })
     }
 
@@ -168,11 +191,14 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     /// Fig. 1); leaves positions and velocities unchanged.
     pub fn evaluate(&mut self) -> Result<()> {
         self.prepare()?;
-        self.forces(T::zero())
+        self.forces(T::zero())?;
+        self.evaluated = true;
+        Ok(())
     }
 
     /// Recomputes ρ, P, c (and h) at the current positions, e.g. for output after a run.
     pub fn refresh(&mut self) -> Result<()> {
+        self.evaluated = false;
         self.prepare()
     }
 
@@ -209,7 +235,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         }
         let saved = self.saved.get_or_insert_with(|| self.particles.clone());
         saved.clone_from(&self.particles);
-        let result = self.try_step(t_end);
+        let result = match self.scheme.integrator() {
+            Integrator::I02 => self.try_step(t_end),
+            Integrator::Kdk => self.try_step_kdk(t_end),
+        };
         match result {
             Ok(dt) => {
                 self.step += 1;
@@ -224,13 +253,14 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
                 if let Some(s) = &self.saved {
                     self.particles.clone_from(s);
                 }
+                self.evaluated = false;
                 Err(e.at(step, time))
             }
         }
     }
 
-    fn try_step(&mut self, t_end: f64) -> Result<f64> {
-        self.prepare()?;
+    /// The step to take now: the stable step, clipped to the end time (without leaving a sliver).
+    fn choose_dt(&self, t_end: f64) -> Result<f64> {
         let (dt, limiter) = self.next_dt();
         let mut dtf = dt.to_f64();
         if !(dtf >= self.config.dt_min) {
@@ -249,6 +279,13 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             // Avoid a sliver of a last step.
             dtf = 0.5 * remaining;
         }
+        Ok(dtf)
+    }
+
+    fn try_step(&mut self, t_end: f64) -> Result<f64> {
+        self.evaluated = false;
+        self.prepare()?;
+        let dtf = self.choose_dt(t_end)?;
         let dt = T::c(dtf);
         self.forces(dt)?;
         let half = T::c(0.5);
@@ -289,6 +326,83 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         Ok(dtf)
     }
 
+    fn try_step_kdk(&mut self, t_end: f64) -> Result<f64> {
+        if !self.evaluated {
+            self.prepare()?;
+            self.forces(T::zero())?;
+            self.evaluated = true;
+        }
+        let dtf = self.choose_dt(t_end)?;
+        let dt = T::c(dtf);
+        let half = T::c(0.5) * dt;
+        let domain = self.domain;
+        let n = self.particles.len();
+        self.half_v.resize(n, SVector::zeros());
+        self.half_u.resize(n, T::zero());
+        {
+            let Particles { x, v, u, .. } = &mut self.particles;
+            let Derivatives { a, du } = &self.derivatives;
+            x.par_iter_mut()
+                .zip(v.par_iter_mut())
+                .zip(u.par_iter_mut())
+                .zip(self.half_v.par_iter_mut())
+                .zip(self.half_u.par_iter_mut())
+                .enumerate()
+                .try_for_each(|(i, ((((xi, vi), ui), hv), hu))| -> Result<()> {
+                    let mut vh = *vi + a[i] * half;
+                    let uh = *ui + du[i] * half;
+                    let mut vp = vh + a[i] * half;
+                    let up = uh + du[i] * half;
+                    if !(uh > T::zero()) || !(up > T::zero()) {
+                        return Err(Error::Unphysical {
+                            index: i,
+                            quantity: Quantity::InternalEnergy,
+                            value: uh.min(up).to_f64(),
+                            when: None,
+                        });
+                    }
+                    let mut xn = *xi + vh * dt;
+                    let mut xp = xn;
+                    domain.enforce(&mut xn, &mut vh);
+                    domain.enforce(&mut xp, &mut vp);
+                    *xi = xn;
+                    *hv = vh;
+                    *hu = uh;
+                    *vi = vp;
+                    *ui = up;
+                    Ok(())
+                })?;
+        }
+        self.evaluated = false;
+        self.prepare()?;
+        self.forces(dt)?;
+        let Particles { v, u, .. } = &mut self.particles;
+        let Derivatives { a, du } = &self.derivatives;
+        v.par_iter_mut()
+            .zip(u.par_iter_mut())
+            .enumerate()
+            .try_for_each(|(i, (vi, ui))| -> Result<()> {
+                let bad = |q: Quantity, value: f64| Error::Unphysical {
+                    index: i,
+                    quantity: q,
+                    value,
+                    when: None,
+                };
+                if !finite(&a[i]) {
+                    return Err(bad(Quantity::Acceleration, a[i].norm().to_f64()));
+                }
+                let un = self.half_u[i] + du[i] * half;
+                if !(un > T::zero()) {
+                    return Err(bad(Quantity::InternalEnergy, un.to_f64()));
+                }
+                *vi = self.half_v[i] + a[i] * half;
+                *ui = un;
+                Ok(())
+            })?;
+        self.evaluated = true;
+        Ok(dtf)
+    }
+
     /// Runs to `t_end`, calling `on_step` after every step (and once before the first); a
     /// callback returning `false` stops the run early. Densities are refreshed at the end so
     /// that ρ, P, h describe the final positions.
@@ -322,6 +436,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         self.particles.permute(&order);
         apply(&mut self.derivatives.a, &order);
         apply(&mut self.derivatives.du, &order);
+        // The lists refer to the old order: a KDK step re-evaluates before using them.
+        self.evaluated = false;
     }
 }
 

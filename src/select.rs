@@ -25,7 +25,7 @@ use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 /// Scheme family.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Family {
-    /// Standard SPH (M4 kernel, η = 1.2, Monaghan viscosity).
+    /// Standard SPH (M4 kernel, grad-h terms, Monaghan viscosity, KDK leapfrog).
     Sph,
     /// Simplest GSPH of Cha & Whitworth (2003) (Gaussian, η = 1.5).
     Cw03,
@@ -162,10 +162,14 @@ impl Family {
             Family::Gsph2 => "gsph2",
         }
     }
-    /// The default η of the family's kernel.
-    pub fn eta(&self) -> f64 {
-        match self {
-            Family::Sph => 1.2,
+    /// The default η (h = η (m/ρ)^{1/D}) of the family's kernel in `dim` dimensions. Standard
+    /// SPH uses M4 with η = 1.2 in 2-D and 3-D, and η = 2 in 1-D, where the M4 lattice sum is
+    /// exact: at η = 1.2 a 1-D lattice has a density bias of 1.8e-3 (the E0 error), which floors
+    /// the Sod L1 error near 1.4e-3. The Gaussian families use η = 1.5 (h = 1.5 Δx).
+    pub fn eta(&self, dim: usize) -> f64 {
+        match (self, dim) {
+            (Family::Sph, 1) => 2.0,
+            (Family::Sph, _) => 1.2,
             _ => 1.5,
         }
     }
@@ -217,7 +221,7 @@ macro_rules! with_solver {
 impl SchemeSpec {
     /// Builds the chosen scheme (with the family's defaults) and hands it to `visitor`.
     pub fn visit<T: Real, const D: usize, V: SchemeVisitor<T, D>>(&self, visitor: V) -> V::Output {
-        let eta = self.family.eta();
+        let eta = self.family.eta(D);
         match self.family {
             Family::Sph => visitor.visit(StandardSph::new(CubicSpline, eta), eta),
             Family::Cw03 => with_solver!(self.solver, |s| visitor

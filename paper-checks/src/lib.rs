@@ -1,4 +1,7 @@
 //! Numerical reproductions of the figures of Cha, Inutsuka & Nayakshin (2010), "Kelvin-Helmholtz
 //! instabilities with Godunov SPH", with gsph. One module per figure; the binary runs them all.
 
+pub mod fig1;
+pub mod fig2;
 pub mod plot;
+pub mod report;

@@ -22,6 +22,7 @@ use rayon::prelude::*;
 use crate::domain::Domain;
 use crate::eos::IdealGas;
 use crate::error::Result;
+use crate::integrate::Integrator;
 use crate::neighbours::{Neighbours, unpack};
 use crate::particles::Particles;
 use crate::real::Real;
@@ -104,6 +105,11 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
         nb: &Neighbours<T, D>,
         ws: &Self::Workspace,
     ) -> T;
+
+    /// The time integrator the scheme's equations are written for.
+    fn integrator(&self) -> Integrator {
+        Integrator::I02
+    }
 
     /// Force phase: dv/dt and du/dt of every particle for a step of `ctx.dt`.
     fn forces(

@@ -1,23 +1,30 @@
 //! Standard SPH: summation density, the symmetric momentum equation (Eq. 10 form) and Monaghan
 //! (1997) artificial viscosity.
 //!
-//! dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_i W̄_ij,
-//! du_i/dt =  Σ_j m_j (P_i/ρ_i² + ½ Π_ij) v_ij · ∇_i W̄_ij,
-//! with W̄_ij = ½ [W(r, h_i) + W(r, h_j)] (no grad-h terms) and, for approaching pairs
+//! dv_i/dt = −Σ_j m_j [P_i/(Ω_i ρ_i²) ∇_i W(h_i) + P_j/(Ω_j ρ_j²) ∇_i W(h_j) + Π_ij ∇_i W̄_ij],
+//! du_i/dt =  Σ_j m_j [P_i/(Ω_i ρ_i²) v_ij · ∇_i W(h_i) + ½ Π_ij v_ij · ∇_i W̄_ij],
+//! with W̄_ij = ½ [W(r, h_i) + W(r, h_j)] and the grad-h factors
+//! Ω_i = 1 + h_i/(D ρ_i) Σ_j m_j ∂W_ij/∂h_i (Springel & Hernquist 2002) when `grad_h` is on
+//! (the default). With `grad_h` off, Ω = 1 and the pressure terms use W̄: the literal Eq. 10 of
+//! the paper. Without grad-h terms the energy equation's compression rate disagrees with the
+//! summation density by the factor Ω, a resolution-independent error (2 % for M4 at η = 1.2 on
+//! a 1-D lattice) that stops the Sod tube from converging; hence the default. For approaching pairs
 //! (w_ij = v_ij·e_ij < 0), Π_ij = −½ α_ij v_sig w_ij / ρ̄_ij, v_sig = c_i + c_j − β w_ij,
 //! ρ̄_ij = ½(ρ_i + ρ_j) (Monaghan 1997; α = 1, β = 3 by default). With the Balsara switch,
 //! α_ij = α ½(f_i + f_j), f = |∇·v| / (|∇·v| + |∇×v| + 10⁻⁴ c/h).
 //!
-//! The energy equation uses v^n: with the I02-style step total energy is conserved to the
-//! integrator's truncation error, not to round-off (measured in the tests).
+//! The energy equation uses the velocities of the evaluation; integrated with kick–drift–kick
+//! leapfrog (the default) total energy is conserved to the integrator's truncation error, not
+//! to round-off (measured in the tests).
 
 use nalgebra::SVector;
 use rayon::prelude::*;
 
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
-use crate::density::{HMode, compute_density};
+use crate::density::{HMode, compute_density_dh};
 use crate::error::Result;
+use crate::integrate::Integrator;
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, unpack};
 use crate::particles::Particles;
@@ -49,6 +56,10 @@ pub struct StandardSph<K> {
     pub viscosity: Viscosity,
     /// Courant number on h / v_sig.
     pub courant: f64,
+    /// Kick–drift–kick leapfrog by default.
+    pub integrator: Integrator,
+    /// Grad-h terms (default on); off gives the literal Eq. 10.
+    pub grad_h: bool,
 }
 
 impl<K> StandardSph<K> {
@@ -63,6 +74,16 @@ impl<K> StandardSph<K> {
             },
             viscosity: Viscosity::default(),
             courant: 0.3,
+            integrator: Integrator::Kdk,
+            grad_h: true,
+        }
+    }
+
+    /// The literal Eq. 10 of the paper: no grad-h terms, pressure terms with W̄.
+    pub fn eq10(kernel: K, eta: f64) -> Self {
+        Self {
+            grad_h: false,
+            ..Self::new(kernel, eta)
         }
     }
 }
@@ -72,6 +93,8 @@ impl<K> StandardSph<K> {
 pub struct StandardWorkspace<T: Real, const D: usize> {
     pub gradients: Gradients<T, D>,
     pub balsara: Vec<T>,
+    /// ∂ρ/∂h of the last density phase, then 1/Ω.
+    pub inv_omega: Vec<T>,
 }
 
 impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K> {
@@ -79,6 +102,10 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
 
     fn name(&self) -> String {
         format!("sph/{}", self.kernel.name())
+    }
+
+    fn integrator(&self) -> Integrator {
+        self.integrator
     }
 
     fn force_reach(&self) -> T {
@@ -90,16 +117,29 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         ctx: &Ctx<'_, T, D>,
         particles: &mut Particles<T, D>,
         nb: &mut Neighbours<T, D>,
-        _ws: &mut Self::Workspace,
+        ws: &mut Self::Workspace,
     ) -> Result<()> {
-        compute_density(
+        compute_density_dh(
             &self.kernel,
             ctx.eos,
             ctx.domain,
             particles,
             nb,
             self.h_mode,
-        )
+            &mut ws.inv_omega,
+        )?;
+        let dim = T::c(D as f64);
+        let adaptive = matches!(self.h_mode, HMode::Adaptive { .. });
+        for (i, w) in ws.inv_omega.iter_mut().enumerate() {
+            *w = if self.grad_h && adaptive {
+                let omega = T::one() + particles.h[i] / (dim * particles.rho[i]) * *w;
+                // Ω is near 1; guard against degenerate neighbourhoods.
+                T::one() / omega.max(T::c(0.1))
+            } else {
+                T::one()
+            };
+        }
+        Ok(())
     }
 
     fn needs_gradients(&self) -> bool {
@@ -173,12 +213,14 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
             None
         };
         let kernel = &self.kernel;
+        let inv_omega = &ws.inv_omega;
+        let grad_h = self.grad_h;
         out.a
             .par_iter_mut()
             .zip(out.du.par_iter_mut())
             .enumerate()
             .for_each(|(i, (ai, dui))| {
-                let pi = p[i] / (rho[i] * rho[i]);
+                let pi = p[i] / (rho[i] * rho[i]) * inv_omega[i];
                 let mut acc = SVector::<T, D>::zeros();
                 let mut de = T::zero();
                 for &e in nb.of(i) {
@@ -189,11 +231,12 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
                     if r <= T::zero() {
                         continue;
                     }
-                    let dw = half * (kernel.dw_dr::<D>(r, h[i]) + kernel.dw_dr::<D>(r, h[j]));
-                    if dw == T::zero() {
+                    let (dwi, dwj) = (kernel.dw_dr::<D>(r, h[i]), kernel.dw_dr::<D>(r, h[j]));
+                    if dwi == T::zero() && dwj == T::zero() {
                         continue;
                     }
-                    let g = xij * (dw / r);
+                    let dwbar = half * (dwi + dwj);
+                    let (dpi, dpj) = if grad_h { (dwi, dwj) } else { (dwbar, dwbar) };
                     let vij = v[i] - im.vector(&v[j]);
                     let w = vij.dot(&xij) / r;
                     let visc = if w < T::zero() {
@@ -206,9 +249,11 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
                     } else {
                         T::zero()
                     };
-                    let pj = p[j] / (rho[j] * rho[j]);
-                    acc -= g * (m[j] * (pi + pj + visc));
-                    de += m[j] * (pi + half * visc) * vij.dot(&g);
+                    let pj = p[j] / (rho[j] * rho[j]) * inv_omega[j];
+                    // Radial force per unit (m_j x_ij / r): ∇_i W = (dW/dr) x_ij / r.
+                    let f = m[j] * (pi * dpi + pj * dpj + visc * dwbar);
+                    acc -= xij * (f / r);
+                    de += m[j] * (pi * dpi + half * visc * dwbar) * w;
                 }
                 *ai = acc;
                 *dui = de;

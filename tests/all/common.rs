@@ -25,3 +25,33 @@ impl Rng {
         SVector::from_fn(|_, _| self.range(lo, hi))
     }
 }
+
+use gsph::scene::lattice;
+use gsph::{Boundary, Domain, IdealGas, Particles};
+
+/// A periodic box [0, L]^D with a jittered lattice of `n` points per axis, uniform density 1 and
+/// pressure `p0`, random velocities of amplitude `vamp` (seeded), h = η Δx.
+pub fn random_box<const D: usize>(
+    seed: u64,
+    n: usize,
+    vamp: f64,
+    eta: f64,
+) -> (Domain<f64, D>, IdealGas<f64>, Particles<f64, D>) {
+    let mut rng = Rng(seed);
+    let len = 1.0;
+    let dx = len / n as f64;
+    let domain = Domain::uniform(SVector::zeros(), SVector::repeat(len), Boundary::Periodic).unwrap();
+    let mut x = lattice(SVector::zeros(), SVector::repeat(len), [n; D]);
+    for p in &mut x {
+        for a in 0..D {
+            p[a] += rng.range(-0.1, 0.1) * dx;
+        }
+    }
+    let np = x.len();
+    let eos = IdealGas::new(5.0 / 3.0).unwrap();
+    let v = (0..np).map(|_| rng.vector::<D>(-vamp, vamp)).collect();
+    let m = vec![dx.powi(D as i32); np];
+    let u = (0..np).map(|_| eos.energy(1.0, 1.0) * rng.range(0.9, 1.1)).collect();
+    let p = Particles::new(x, v, m, u, vec![eta * dx; np]).unwrap();
+    (domain, eos, p)
+}

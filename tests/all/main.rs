@@ -7,4 +7,5 @@ mod kernel;
 mod limiter;
 mod neighbours;
 mod riemann;
+mod schemes;
 mod validation;

@@ -1,0 +1,282 @@
+//! The smooth shear layer of McNally et al. (2012), the reference scene for performance: cost
+//! per particle-step of a chosen scheme, precision and thread count.
+//!
+//! cargo run --release --example shear -- --scheme gsph2 --solver exact --interp linear \
+//!     --nx 316 --steps 20 --precision f64 --threads 1 [--json]
+//!
+//! Periodic unit box, density 1 | 2 | 1 (dense band 0.25 < y < 0.75) joined by McNally's
+//! exponential ramps of scale L = 0.025, v_x = +0.5 | −0.5 | +0.5 with the same ramps,
+//! v_y = 0.01 sin 4πx, P = 2.5, γ = 5/3. Particles on an nx × nx square lattice with masses set
+//! by the local density (m_i = ρ(y_i) Δx²) and h = η Δx (η of the scheme family: 1.5 for the
+//! Gaussian GSPH family, 1.2 for standard SPH with M4).
+//!
+//! Timing: one warm-up step (h iteration from the lattice guess, buffer allocation) is run and
+//! excluded; then `--steps` steps are timed with the wall clock (setup excluded). Particle
+//! reordering by cell every 50 steps (the driver default) is part of the timed steps.
+
+#[path = "common/cli.rs"]
+mod cli;
+
+use std::time::Instant;
+
+/// (CPU time, run-queue wait) summed over the threads of this process, in seconds, from
+/// Linux's /proc/self/task/*/schedstat (ns resolution); `None` elsewhere. The wait is time a
+/// runnable thread spent waiting for a core: the contention on a shared machine.
+fn task_times() -> Option<(f64, f64)> {
+    let mut cpu = 0u64;
+    let mut wait = 0u64;
+    for entry in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = entry.ok()?.path().join("schedstat");
+        let text = std::fs::read_to_string(path).ok()?;
+        let mut f = text.split_whitespace();
+        cpu += f.next()?.parse::<u64>().ok()?;
+        wait += f.next()?.parse::<u64>().ok()?;
+    }
+    Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
+}
+
+use gsph::nalgebra::SVector;
+use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, Real, RunConfig, Simulation};
+
+const HELP: &str = "\
+Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step
+
+Options:
+  --scheme sph|cw03|gsph1|gsph2     scheme family (default gsph2)
+  --solver exact|vanleer|hllc|acoustic   Riemann solver of the GSPH schemes (default exact)
+  --interp linear|cubic             density interpolant of I02 GSPH (default linear)
+  --nx <side>                       lattice side, N = nx^2 particles (default 100; >= 16)
+  --steps <k>                       timed steps after one untimed warm-up step (default 20)
+  --precision f32|f64               floating-point type (default f64)
+  --threads <k>                     rayon threads (default: all cores)
+  --json                            print one JSON object instead of text
+  --help                            this text";
+
+/// Shear-layer parameters (McNally et al. 2012).
+const RHO1: f64 = 1.0;
+const RHO2: f64 = 2.0;
+const V1: f64 = 0.5;
+const V2: f64 = -0.5;
+const L_RAMP: f64 = 0.025;
+const P0: f64 = 2.5;
+const GAMMA: f64 = 5.0 / 3.0;
+const VY_AMP: f64 = 0.01;
+
+/// McNally's smoothed profile of a quantity with value `a` outside and `b` inside the band.
+fn ramp(y: f64, a: f64, b: f64) -> f64 {
+    let m = 0.5 * (a - b);
+    if y < 0.25 {
+        a - m * ((y - 0.25) / L_RAMP).exp()
+    } else if y < 0.5 {
+        b + m * ((0.25 - y) / L_RAMP).exp()
+    } else if y < 0.75 {
+        b + m * ((y - 0.75) / L_RAMP).exp()
+    } else {
+        a - m * ((0.75 - y) / L_RAMP).exp()
+    }
+}
+
+/// The scene: box, gas and particles (tag 1 for particles starting in the dense band).
+fn shear_scene<T: Real>(
+    nx: usize,
+    eta: f64,
+) -> Result<(Domain<T, 2>, IdealGas<T>, Particles<T, 2>), String> {
+    let domain = Domain::new(
+        SVector::<T, 2>::zeros(),
+        SVector::<T, 2>::repeat(T::one()),
+        [Boundary::Periodic; 2],
+    )
+    .map_err(|e| e.to_string())?;
+    let eos = IdealGas::new(T::c(GAMMA)).map_err(|e| e.to_string())?;
+    let dx = 1.0 / nx as f64;
+    let n = nx * nx;
+    let (mut x, mut v, mut m, mut u, mut h, mut tag) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for ky in 0..nx {
+        let y = (ky as f64 + 0.5) * dx;
+        let rho = ramp(y, RHO1, RHO2);
+        let vx = ramp(y, V1, V2);
+        for kx in 0..nx {
+            let xx = (kx as f64 + 0.5) * dx;
+            let vy = VY_AMP * (4.0 * std::f64::consts::PI * xx).sin();
+            x.push(SVector::<T, 2>::new(T::c(xx), T::c(y)));
+            v.push(SVector::<T, 2>::new(T::c(vx), T::c(vy)));
+            m.push(T::c(rho * dx * dx));
+            u.push(T::c(P0 / ((GAMMA - 1.0) * rho)));
+            h.push(T::c(eta * dx));
+            tag.push(u32::from(y > 0.25 && y < 0.75));
+        }
+    }
+    let particles = Particles::new(x, v, m, u, h)
+        .and_then(|p| p.with_tags(tag))
+        .map_err(|e| e.to_string())?;
+    Ok((domain, eos, particles))
+}
+
+struct Opts {
+    nx: usize,
+    steps: u64,
+}
+
+struct Report {
+    name: String,
+    n: usize,
+    steps: u64,
+    wall: f64,
+    warmup: f64,
+    t_end: f64,
+    neighbours: (f64, f64),
+    threads: usize,
+    /// CPU time and run-queue wait of the timed steps (all threads), if known.
+    cpu: Option<(f64, f64)>,
+}
+
+struct Run<'a>(&'a Opts);
+
+impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
+    type Output = Result<Report, String>;
+    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
+        let o = self.0;
+        let (domain, eos, particles) = shear_scene::<T>(o.nx, eta)?;
+        let name = scheme.name();
+        let n = particles.len();
+        let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())
+            .map_err(|e| e.to_string())?;
+        let t0 = Instant::now();
+        sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
+        let warmup = t0.elapsed().as_secs_f64();
+        let before = task_times();
+        let start = Instant::now();
+        for _ in 0..o.steps {
+            sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let cpu = match (before, task_times()) {
+            (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+            _ => None,
+        };
+        Ok(Report {
+            name,
+            n,
+            steps: o.steps,
+            wall,
+            warmup,
+            t_end: sim.time,
+            neighbours: sim.neighbour_counts(),
+            threads: rayon::current_num_threads(),
+            cpu,
+        })
+    }
+}
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("error: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn real_main() -> Result<(), String> {
+    let args = cli::Args::parse(
+        &[
+            "scheme",
+            "solver",
+            "interp",
+            "nx",
+            "steps",
+            "precision",
+            "threads",
+        ],
+        &["json", "help"],
+    )?;
+    if args.flag("help") {
+        println!("{HELP}");
+        return Ok(());
+    }
+    let spec = SchemeSpec {
+        family: args.get("scheme", Family::Gsph2)?,
+        solver: args.get("solver", SolverKind::Exact)?,
+        interp: args.get("interp", InterpKind::Linear)?,
+    };
+    let nx: usize = args.get("nx", 100)?;
+    // The force loop of I02 GSPH reaches 3√2 η Δx ≈ 6.4 Δx; a periodic axis must be longer
+    // than twice that.
+    if nx < 16 {
+        return Err(format!(
+            "--nx {nx}: need at least 16 (the periodic box must exceed twice the force reach)"
+        ));
+    }
+    if nx > 11_585 {
+        return Err(format!(
+            "--nx {nx}: at most 11585 (N = nx^2 must stay below 2^27 particles)"
+        ));
+    }
+    let steps: u64 = args.get("steps", 20)?;
+    if steps == 0 {
+        return Err("--steps 0: need at least one timed step".into());
+    }
+    let precision: String = args.get("precision", "f64".to_string())?;
+    let threads: usize = args.get("threads", 0)?;
+    let opts = Opts { nx, steps };
+    let report = cli::with_threads(threads, || match precision.as_str() {
+        "f64" => spec.visit::<f64, 2, _>(Run(&opts)),
+        "f32" => spec.visit::<f32, 2, _>(Run(&opts)),
+        p => Err(format!("--precision {p}: expected f32 or f64")),
+    })??;
+    let pps = report.n as f64 * report.steps as f64 / report.wall;
+    let us = 1e6 / pps;
+    // CPU µs per particle-step: robust against other load on a shared machine.
+    let cpu_json = match report.cpu {
+        Some((cpu, wait)) => format!(
+            ",\"cpu_s\":{cpu:.6},\"runqueue_wait_s\":{wait:.6},\"cpu_us_per_particle_step\":{:.4}",
+            1e6 * cpu / (report.n as f64 * report.steps as f64)
+        ),
+        None => String::new(),
+    };
+    if args.flag("json") {
+        println!(
+            "{{\"scene\":\"shear\",\"scheme\":\"{}\",\"solver\":\"{}\",\"interp\":\"{}\",\"name\":\"{}\",\"precision\":\"{precision}\",\"threads\":{},\"nx\":{nx},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu_json}}}",
+            spec.family.as_str(),
+            spec.solver.as_str(),
+            spec.interp.as_str(),
+            report.name,
+            report.threads,
+            report.n,
+            report.steps,
+            report.t_end,
+            report.warmup,
+            report.wall,
+            pps,
+            us,
+            report.neighbours.0,
+            report.neighbours.1
+        );
+    } else {
+        println!(
+            "{} (2-D shear, {precision}, {} threads), N = {} ({nx}^2)",
+            report.name, report.threads, report.n
+        );
+        println!(
+            "{} steps (after 1 warm-up step of {:.3} s) in {:.3} s to t = {:.4e}: {:.3e} particle-steps/s, {:.3} µs per particle-step",
+            report.steps, report.warmup, report.wall, report.t_end, pps, us
+        );
+        if let Some((cpu, wait)) = report.cpu {
+            println!(
+                "CPU time {cpu:.3} s ({:.3} µs per particle-step), run-queue wait {wait:.3} s",
+                1e6 * cpu / (report.n as f64 * report.steps as f64)
+            );
+        }
+        println!(
+            "mean neighbours: density (gather list, with the 1.3 search margin) {:.1}, force {:.1}",
+            report.neighbours.0, report.neighbours.1
+        );
+    }
+    Ok(())
+}
