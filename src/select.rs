@@ -10,7 +10,7 @@
 //!     fn visit<S: ForceScheme<f64, 2>>(self, scheme: S, _eta: f64) -> String { scheme.name() }
 //! }
 //! let spec: SchemeSpec = "gsph2".parse().unwrap();
-//! assert_eq!(spec.visit::<f64, 2, _>(Name), "gsph2/exact/linear/mc");
+//! assert_eq!(spec.visit::<f64, 2, _>(Name), "gsph2/exact/linear/minmod");
 //! ```
 
 use std::fmt;
@@ -31,7 +31,7 @@ pub enum Family {
     Cw03,
     /// I02 GSPH, first order (Gaussian, η = 1.5).
     Gsph1,
-    /// I02 GSPH, second order (Gaussian, η = 1.5, MC limiter).
+    /// I02 GSPH, second order (Gaussian, η = 1.5, minmod limiter).
     Gsph2,
 }
 

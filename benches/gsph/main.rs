@@ -1,6 +1,6 @@
 //! gsph benchmarks, one binary with a group per phase: `cargo bench --bench gsph`.
 
-use criterion::{criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 
 mod interpolant;
 mod kernel;
@@ -14,4 +14,10 @@ criterion_group!(
     interpolant::benches,
     phases::benches
 );
-criterion_main!(benches);
+// The phase benchmarks again, timed by process CPU time (only with GSPH_BENCH_CPU=1).
+criterion_group! {
+    name = phases_cpu;
+    config = Criterion::default().with_measurement(phases::ProcessCpuTime);
+    targets = phases::benches_cpu
+}
+criterion_main!(benches, phases_cpu);

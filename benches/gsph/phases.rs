@@ -19,6 +19,12 @@
 //! The phase groups run on a 1-thread pool (`t1`); at N = 10^5 in f64 the phases of the
 //! reference scheme (gsph2/exact/linear) also run on 2 threads (`t2`).
 //!
+//! Every group exists twice: `phases/...` timed by the wall clock (criterion's default) and
+//! `phases-cpu/...` timed by the CPU time of the process ([`ProcessCpuTime`]), which does not
+//! count time spent waiting for a core and so measures the work on a shared machine. The CPU
+//! groups run only with `GSPH_BENCH_CPU=1`:
+//! `GSPH_BENCH_CPU=1 cargo bench --bench gsph -- 'phases-cpu/.*/f64/'`.
+//!
 //! Scenes are built lazily, once per (precision, kernel, N), inside the first benchmark that
 //! needs them, so a filtered run builds only what it measures. Under `cargo test --benches`
 //! (criterion's test mode: one iteration each) the scenes are shrunk to nx = 32 and 40 so that
@@ -29,7 +35,7 @@
 use std::cell::OnceCell;
 use std::time::Duration;
 
-use criterion::measurement::WallTime;
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
 use gsph::density::{HMode, compute_density};
 use gsph::interpolant::Linear;
@@ -260,7 +266,10 @@ impl<T: Real> Scenes<T> {
     fn new(nx: &[usize]) -> Self {
         Self {
             nx: nx.to_vec(),
-            cells: nx.iter().map(|_| [OnceCell::new(), OnceCell::new()]).collect(),
+            cells: nx
+                .iter()
+                .map(|_| [OnceCell::new(), OnceCell::new()])
+                .collect(),
         }
     }
     fn get(&self, kind: Kind, k: usize) -> &Prepared<T> {
@@ -276,6 +285,8 @@ impl<T: Real> Scenes<T> {
 // Run settings
 
 struct Settings {
+    /// Group name prefix: `phases` (wall time) or `phases-cpu` (process CPU time).
+    prefix: &'static str,
     /// Criterion's test mode (`cargo test --benches`): one iteration per benchmark.
     test_mode: bool,
     full: bool,
@@ -286,9 +297,12 @@ struct Settings {
 }
 
 impl Settings {
-    fn new() -> Self {
+    fn new(prefix: &'static str) -> Self {
         let args: Vec<String> = std::env::args().collect();
-        let has = |s: &str| args.iter().any(|a| a == s || a.starts_with(&format!("{s}=")));
+        let has = |s: &str| {
+            args.iter()
+                .any(|a| a == s || a.starts_with(&format!("{s}=")))
+        };
         let pool = |k| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(k)
@@ -296,6 +310,7 @@ impl Settings {
                 .expect("rayon pool")
         };
         Self {
+            prefix,
             test_mode: !has("--bench") || has("--test"),
             full: std::env::var("GSPH_BENCH_FULL").is_ok_and(|v| v != "0" && !v.is_empty()),
             cli_sample_size: has("--sample-size"),
@@ -315,14 +330,14 @@ impl Settings {
             vec![100, 316]
         }
     }
-    fn group<'a>(
+    fn group<'a, M: Measurement>(
         &self,
-        c: &'a mut Criterion,
+        c: &'a mut Criterion<M>,
         name: &str,
         n: usize,
         large: bool,
-    ) -> BenchmarkGroup<'a, WallTime> {
-        let mut g = c.benchmark_group(format!("phases/{name}/n{n}"));
+    ) -> BenchmarkGroup<'a, M> {
+        let mut g = c.benchmark_group(format!("{}/{name}/n{n}", self.prefix));
         g.throughput(Throughput::Elements(n as u64));
         if !self.cli_sample_size {
             g.sample_size(10);
@@ -351,8 +366,8 @@ fn phase_threads<T: Real>(large: bool) -> &'static [usize] {
 // ---------------------------------------------------------------------------------------------
 // Visitors registering the force and step benchmarks of one concrete scheme
 
-struct ForceBench<'s, 'g, 'c, T: Real> {
-    g: &'g mut BenchmarkGroup<'c, WallTime>,
+struct ForceBench<'s, 'g, 'c, T: Real, M: Measurement> {
+    g: &'g mut BenchmarkGroup<'c, M>,
     id: String,
     scenes: &'s Scenes<T>,
     kind: Kind,
@@ -360,7 +375,7 @@ struct ForceBench<'s, 'g, 'c, T: Real> {
     pool: &'s rayon::ThreadPool,
 }
 
-impl<T: Real> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T> {
+impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T, M> {
     type Output = ();
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S, _eta: f64) {
         let (scenes, kind, k, pool) = (self.scenes, self.kind, self.k, self.pool);
@@ -401,18 +416,14 @@ impl<T: Real> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T> {
             let scheme = &scheme;
             let particles = &*particles;
             b.iter(|| {
-                pool.install(|| {
-                    scheme
-                        .forces(&ctx, particles, nb, ws, out)
-                        .expect("forces")
-                })
+                pool.install(|| scheme.forces(&ctx, particles, nb, ws, out).expect("forces"))
             });
         });
     }
 }
 
-struct StepBench<'s, 'g, 'c, T: Real> {
-    g: &'g mut BenchmarkGroup<'c, WallTime>,
+struct StepBench<'s, 'g, 'c, T: Real, M: Measurement> {
+    g: &'g mut BenchmarkGroup<'c, M>,
     id: String,
     scenes: &'s Scenes<T>,
     kind: Kind,
@@ -420,7 +431,7 @@ struct StepBench<'s, 'g, 'c, T: Real> {
     pool: &'s rayon::ThreadPool,
 }
 
-impl<T: Real> SchemeVisitor<T, 2> for StepBench<'_, '_, '_, T> {
+impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for StepBench<'_, '_, '_, T, M> {
     type Output = ();
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S, _eta: f64) {
         let (scenes, kind, k, pool) = (self.scenes, self.kind, self.k, self.pool);
@@ -463,11 +474,7 @@ const SOLVERS: [SolverKind; 4] = [
 
 /// The force variants: every scheme × solver × interpolant (`all`) or the exact/linear ones.
 fn force_specs(all: bool) -> Vec<SchemeSpec> {
-    let solvers: &[SolverKind] = if all {
-        &SOLVERS
-    } else {
-        &[SolverKind::Exact]
-    };
+    let solvers: &[SolverKind] = if all { &SOLVERS } else { &[SolverKind::Exact] };
     let interps: &[InterpKind] = if all {
         &[InterpKind::Linear, InterpKind::Cubic]
     } else {
@@ -487,12 +494,22 @@ fn force_specs(all: bool) -> Vec<SchemeSpec> {
     v
 }
 
-fn bench_neighbours<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k: usize) {
+fn bench_neighbours<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+    k: usize,
+) {
     let large = k > 0;
     let n = scenes.nx[k] * scenes.nx[k];
     let mut g = set.group(c, "neighbours", n, large);
     let builds = [
-        (Kind::Gauss, "gaussian-gather-3x1.3h", 3.0 * 1.3, Reach::Gather),
+        (
+            Kind::Gauss,
+            "gaussian-gather-3x1.3h",
+            3.0 * 1.3,
+            Reach::Gather,
+        ),
         (
             Kind::Gauss,
             "i02-symmetric-3sqrt2h",
@@ -528,8 +545,8 @@ fn bench_neighbours<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<
     g.finish();
 }
 
-fn bench_density_kernel<T: Real, K: Kernel<T>>(
-    g: &mut BenchmarkGroup<'_, WallTime>,
+fn bench_density_kernel<T: Real, K: Kernel<T>, M: Measurement>(
+    g: &mut BenchmarkGroup<'_, M>,
     id: String,
     kernel: K,
     scenes: &Scenes<T>,
@@ -550,7 +567,12 @@ fn bench_density_kernel<T: Real, K: Kernel<T>>(
     });
 }
 
-fn bench_density<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k: usize) {
+fn bench_density<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+    k: usize,
+) {
     let large = k > 0;
     let n = scenes.nx[k] * scenes.nx[k];
     let mut g = set.group(c, "density", n, large);
@@ -591,7 +613,12 @@ fn bench_density<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>,
     g.finish();
 }
 
-fn bench_gradients<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k: usize) {
+fn bench_gradients<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+    k: usize,
+) {
     let large = k > 0;
     let n = scenes.nx[k] * scenes.nx[k];
     let mut g = set.group(c, "gradients", n, large);
@@ -629,7 +656,12 @@ fn bench_gradients<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T
     g.finish();
 }
 
-fn bench_force<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k: usize) {
+fn bench_force<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+    k: usize,
+) {
     let large = k > 0;
     let n = scenes.nx[k] * scenes.nx[k];
     let mut g = set.group(c, "force", n, large);
@@ -654,7 +686,12 @@ fn bench_force<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k
     g.finish();
 }
 
-fn bench_step<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>, k: usize) {
+fn bench_step<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+    k: usize,
+) {
     let large = k > 0;
     let n = scenes.nx[k] * scenes.nx[k];
     let mut g = set.group(c, "step", n, large);
@@ -741,7 +778,11 @@ fn solve_all<T: Real, S: RiemannSolver<T>>(solver: S, set: &[(State<T>, State<T>
     acc
 }
 
-fn bench_riemann_shear<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scenes<T>) {
+fn bench_riemann_shear<T: Real, M: Measurement>(
+    c: &mut Criterion<M>,
+    set: &Settings,
+    scenes: &Scenes<T>,
+) {
     let states: OnceCell<(Vec<(State<T>, State<T>)>, T)> = OnceCell::new();
     let get = || {
         states.get_or_init(|| {
@@ -749,7 +790,7 @@ fn bench_riemann_shear<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scen
             (shear_pair_states(p), p.eos.gamma())
         })
     };
-    let mut g = c.benchmark_group("phases/riemann_shear");
+    let mut g = c.benchmark_group(format!("{}/riemann_shear", set.prefix));
     g.throughput(Throughput::Elements(PAIRS as u64));
     if !set.cli_sample_size {
         g.sample_size(20);
@@ -779,7 +820,7 @@ fn bench_riemann_shear<T: Real>(c: &mut Criterion, set: &Settings, scenes: &Scen
     g.finish();
 }
 
-fn bench_precision<T: Real>(c: &mut Criterion, set: &Settings) {
+fn bench_precision<T: Real, M: Measurement>(c: &mut Criterion<M>, set: &Settings) {
     let scenes = Scenes::<T>::new(&set.sizes());
     for k in 0..scenes.nx.len() {
         bench_neighbours(c, set, &scenes, k);
@@ -791,9 +832,83 @@ fn bench_precision<T: Real>(c: &mut Criterion, set: &Settings) {
     bench_riemann_shear(c, set, &scenes);
 }
 
-/// Registers the per-phase benchmarks (f64 first, then f32).
+/// Registers the per-phase benchmarks (f64 first, then f32), timed with the wall clock.
 pub fn benches(c: &mut Criterion) {
-    let set = Settings::new();
-    bench_precision::<f64>(c, &set);
-    bench_precision::<f32>(c, &set);
+    let set = Settings::new("phases");
+    bench_precision::<f64, _>(c, &set);
+    bench_precision::<f32, _>(c, &set);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The same benchmarks timed by process CPU time
+
+/// CPU time of the whole process (all threads), `CLOCK_PROCESS_CPUTIME_ID`: unlike the wall
+/// clock it does not count the time a runnable thread waits for a core, so it measures the work
+/// of a phase on a machine shared with other jobs. On 1 thread it equals the wall time of an
+/// idle machine; on k threads it is the total work (k × wall at perfect efficiency, plus any
+/// spinning of idle rayon workers), so it does not show serial sections — use wall time on an
+/// idle machine for parallel efficiency.
+pub struct ProcessCpuTime;
+
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+unsafe extern "C" {
+    fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+}
+
+/// `CLOCK_PROCESS_CPUTIME_ID` on Linux.
+const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+
+fn process_cpu_time() -> Duration {
+    let mut ts = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec (two C longs, i64 on 64-bit Linux) to `ts`.
+    let rc = unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_PROCESS_CPUTIME_ID) failed");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+static WALL: WallTime = WallTime;
+
+impl Measurement for ProcessCpuTime {
+    type Intermediate = Duration;
+    type Value = Duration;
+    fn start(&self) -> Duration {
+        process_cpu_time()
+    }
+    fn end(&self, start: Duration) -> Duration {
+        process_cpu_time().saturating_sub(start)
+    }
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+    fn to_f64(&self, v: &Duration) -> f64 {
+        v.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        // Values are nanoseconds, as for the wall clock.
+        WALL.formatter()
+    }
+}
+
+/// The per-phase benchmarks timed by process CPU time, as groups `phases-cpu/...`; they run
+/// when `GSPH_BENCH_CPU=1` is set (and in criterion's test mode), e.g.
+/// `GSPH_BENCH_CPU=1 cargo bench --bench gsph -- phases-cpu/`.
+pub fn benches_cpu(c: &mut Criterion<ProcessCpuTime>) {
+    let set = Settings::new("phases-cpu");
+    let wanted = std::env::var("GSPH_BENCH_CPU").is_ok_and(|v| v != "0" && !v.is_empty());
+    if !(wanted || set.test_mode) {
+        return;
+    }
+    bench_precision::<f64, _>(c, &set);
+    bench_precision::<f32, _>(c, &set);
 }

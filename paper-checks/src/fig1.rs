@@ -14,14 +14,14 @@
 //! (R = 2 and 10) along x, in a box periodic on every axis: the dense slab fills
 //! `0 ≤ x < T_d`, the light slab `T_d ≤ x < T_d + T_l`, so there are two interfaces (at
 //! `x = T_d` and at `x = 0 ≡ L`), each analysed separately (they are mirror images).
-//! Resolution `a`: light spacing Δ_l = 1/a.
-//! - 1-D: light spacing Δ_l, dense spacing Δ_l/R; T_l = T_d = 2 (2a and 2Ra particles).
+//! Resolution `a`: light spacing Δ_l = 1/a (so h_l = η/a relative to the unit width of the
+//! 2-D box); each slab is 32 Δ_l thick (T_l = T_d = 32 Δ_l, rounded to whole dense rows).
+//! - 1-D: light spacing Δ_l, dense spacing Δ_l/R (32 and 32R particles per slab).
 //! - 2-D: the interface direction y is periodic with width W = 1. The light lattice is square,
 //!   Δ_l = 1/a in x and y. The dense lattice has `c = round(√R a)` columns along y
 //!   (Δ_y = 1/c, commensurate with W) and the x spacing that gives exactly R times the light
 //!   number density, Δ_x = Δ_l²/(R Δ_y): anisotropy Δ_x/Δ_y = c²/(R a²) within 1 % for the
-//!   resolutions used (e.g. a = 41, c = 58 for R = 2: 0.9994). T_l = T_d = 2 (rounded to whole
-//!   rows). The two lattices are incommensurate along y, so the force on the rows next to the
+//!   resolutions used (e.g. a = 41, c = 58 for R = 2: 0.9994). The two lattices are incommensurate along y, so the force on the rows next to the
 //!   interface varies along y; the profile shows row means, the row maxima are reported too.
 //!
 //! **Pressure equilibrium at the particle level.** Each scheme first computes its own summation
@@ -52,7 +52,7 @@
 use std::path::Path;
 
 use gsph::nalgebra::SVector;
-use gsph::select::{SchemeSpec, SchemeVisitor};
+use gsph::select::SchemeVisitor;
 use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, RunConfig, Simulation};
 
 use crate::plot::{Cell, Figure, Panel, Series, Style};
@@ -64,6 +64,9 @@ pub const GAMMA: f64 = 5.0 / 3.0;
 pub const P0: f64 = 1.0;
 /// Particles further than this many h_l from both interfaces are "far" (zero force expected).
 pub const FAR_H: f64 = 8.0;
+/// Thickness of each slab in light spacings (21 h_l for η = 1.5, 27 h_l for η = 1.2): every
+/// slab has particles further than [`FAR_H`] h_l from both of its interfaces.
+pub const SLAB_ROWS: usize = 32;
 /// Bound on the net force relative to Σ m |a|.
 pub const NET_FORCE_BOUND: f64 = 1e-12;
 /// Bound on the far-field normalised acceleration (round-off).
@@ -75,14 +78,17 @@ pub const SPH_PEAK_RANGE: (f64, f64) = (0.13, 0.26);
 /// Largest cubic-GSPH / SPH peak ratio allowed in 2-D.
 pub const CUBIC_2D_MAX_RATIO: f64 = 0.5;
 
-/// The schemes of the figure.
-pub const SCHEMES: [&str; 6] = [
+/// The schemes of the figure (library specs, and the variants of [`crate::variants`]).
+pub const SCHEMES: [&str; 9] = [
+    "sph-eq10",
     "sph",
     "cw03/exact",
+    "cw03-m4",
     "gsph1/exact/linear",
     "gsph1/exact/cubic",
     "gsph2/exact/linear",
     "gsph2/exact/cubic",
+    "gsph1-cubictol",
 ];
 
 /// One density step: dimension (1 or 2), density ratio R, light resolution a (Δ_l = 1/a).
@@ -109,7 +115,7 @@ pub struct Config {
 }
 
 impl Default for Config {
-    /// a = 17, 29, 41 (h_l = η/a), R = 2 and 10, 1-D and 2-D: a few seconds in all.
+    /// a = 17, 29, 41 (h_l = η/a), R = 2 and 10, 1-D and 2-D.
     fn default() -> Self {
         Self {
             resolutions: vec![17, 29, 41],
@@ -200,7 +206,7 @@ fn build_scene<const D: usize>(case: &Case) -> Scene<D> {
     let a = case.a;
     let r = case.ratio;
     let dx_l = 1.0 / a as f64;
-    let n_l = 2 * a; // light rows: T_l = 2
+    let n_l = SLAB_ROWS; // light rows: T_l = 32 Δ_l
     let (dx_d, ny_l, ny_d, width) = if D == 1 {
         (dx_l / r, 1usize, 1usize, 1.0)
     } else {
@@ -208,7 +214,7 @@ fn build_scene<const D: usize>(case: &Case) -> Scene<D> {
         let dy_d = 1.0 / c as f64;
         (dx_l * dx_l / (r * dy_d), a, c, 1.0)
     };
-    let n_d = (2.0 / dx_d).round() as usize; // dense rows: T_d ≈ 2
+    let n_d = (SLAB_ROWS as f64 * dx_l / dx_d).round() as usize; // dense rows: T_d ≈ T_l
     let t_d = n_d as f64 * dx_d;
     let t_l = n_l as f64 * dx_l;
     let m = if D == 1 { dx_l } else { dx_l * dx_l }; // ρ_l = 1
@@ -408,7 +414,11 @@ fn analyse<const D: usize>(case: Case, sc: &Scene<D>, raw: &Raw<D>) -> Profile {
     };
     let (peak_a, s_a) = peak_of(&rows);
     let (peak_b, s_b) = peak_of(&rows_b);
-    let (peak, peak_s) = if peak_b > peak_a { (peak_b, s_b) } else { (peak_a, s_a) };
+    let (peak, peak_s) = if peak_b > peak_a {
+        (peak_b, s_b)
+    } else {
+        (peak_a, s_a)
+    };
     let light_of = |rows: &[ProfileRow]| {
         rows.iter()
             .filter(|r| r.s > 0.0)
@@ -417,7 +427,11 @@ fn analyse<const D: usize>(case: Case, sc: &Scene<D>, raw: &Raw<D>) -> Profile {
     };
     let peak_light = light_of(&rows).max(light_of(&rows_b));
     let peak_particle = rows.iter().map(|r| r.a_max).fold(0.0, f64::max);
-    let first_light = rows.iter().find(|r| r.s > 0.0).map(|r| r.a).unwrap_or(f64::NAN);
+    let first_light = rows
+        .iter()
+        .find(|r| r.s > 0.0)
+        .map(|r| r.a)
+        .unwrap_or(f64::NAN);
     let first_dense = rows
         .iter()
         .rev()
@@ -446,20 +460,25 @@ fn analyse<const D: usize>(case: Case, sc: &Scene<D>, raw: &Raw<D>) -> Profile {
     }
 }
 
-fn run_dim<const D: usize>(spec: &SchemeSpec, case: Case) -> Result<Profile, String> {
+fn run_dim<const D: usize>(name: &str, case: Case) -> Result<Profile, String> {
     let scene = build_scene::<D>(&case);
-    let raw = spec.visit::<f64, D, _>(Eval {
-        scene: &scene,
-        case,
-    })?;
+    let mut raw = crate::variants::visit::<f64, D, _>(
+        name,
+        Eval {
+            scene: &scene,
+            case,
+        },
+    )??;
+    raw.name = short(name);
     Ok(analyse(case, &scene, &raw))
 }
 
-/// The force profile of one scheme on one density step (one force evaluation).
-pub fn profile(spec: &SchemeSpec, case: Case) -> Result<Profile, String> {
+/// The force profile of one scheme on one density step (one force evaluation). `name` is a
+/// scheme spec (`sph`, `gsph1/exact/cubic`, ...) or a variant of [`crate::variants`].
+pub fn profile(name: &str, case: Case) -> Result<Profile, String> {
     match case.dim {
-        1 => run_dim::<1>(spec, case),
-        2 => run_dim::<2>(spec, case),
+        1 => run_dim::<1>(name, case),
+        2 => run_dim::<2>(name, case),
         d => Err(format!("fig1: dimension {d} not supported (1 or 2)")),
     }
 }
@@ -470,9 +489,8 @@ pub fn all_profiles(cfg: &Config) -> Result<Vec<Profile>, String> {
     for &dim in &cfg.dims {
         for &ratio in &cfg.ratios {
             for s in SCHEMES {
-                let spec: SchemeSpec = s.parse().map_err(|e| format!("{e}"))?;
                 for &a in &cfg.resolutions {
-                    out.push(profile(&spec, Case { dim, ratio, a })?);
+                    out.push(profile(s, Case { dim, ratio, a })?);
                 }
             }
         }
@@ -480,14 +498,7 @@ pub fn all_profiles(cfg: &Config) -> Result<Vec<Profile>, String> {
     Ok(out)
 }
 
-fn short(scheme: &str) -> String {
-    // "gsph1/exact/linear" → "gsph1-linear"; "cw03/exact" → "cw03"; "sph/cubic_spline" → "sph".
-    let parts: Vec<&str> = scheme.split('/').collect();
-    match parts[0] {
-        "gsph1" | "gsph2" => format!("{}-{}", parts[0], parts.get(2).unwrap_or(&"")),
-        p => p.to_string(),
-    }
-}
+use crate::variants::short;
 
 /// The rows (claims, metrics, thresholds) of Fig. 1 from measured profiles.
 pub fn rows(profiles: &[Profile]) -> Vec<Row> {
@@ -503,90 +514,125 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         let of = |prefix: &str| -> Vec<&Profile> {
             profiles
                 .iter()
-                .filter(|p| p.case.dim == dim && p.case.ratio == ratio && short(&p.scheme) == prefix)
+                .filter(|p| {
+                    p.case.dim == dim && p.case.ratio == ratio && short(&p.scheme) == prefix
+                })
                 .collect()
         };
         let finest = |v: &[&Profile]| -> Option<Profile> {
             v.iter().max_by_key(|p| p.case.a).map(|p| (*p).clone())
         };
-        let sph_all = of("sph");
-        let Some(sph) = finest(&sph_all) else { continue };
+        let Some(sph) = finest(&of("sph-eq10")) else {
+            continue;
+        };
         let res = format!("a={}", sph.case.a);
-        out.push(Row::new(
-            "fig1",
-            "sph",
-            format!("{tag}: SPH repels the light particles next to the step"),
-            format!("a_n h_l rho_l/P of the first light row ({res})"),
-            sph.first_light,
-            Cmp::Above(0.0),
-        ));
-        out.push(Row::new(
-            "fig1",
-            "sph",
-            format!("{tag}: SPH repulsion peak (issue: 0.13-0.26 at 1:2)"),
-            format!("max light-row a_n h_l rho_l/P ({res})"),
-            sph.peak_light,
-            if ratio == 2.0 {
-                Cmp::Within(SPH_PEAK_RANGE.0, SPH_PEAK_RANGE.1)
+        for reference in ["sph-eq10", "sph"] {
+            let sph_all = of(reference);
+            let Some(sph) = finest(&sph_all) else {
+                continue;
+            };
+            let what = if reference == "sph" {
+                "SPH (grad-h)"
             } else {
-                Cmp::Info
-            },
-        ));
-        out.push(Row::new(
-            "fig1",
-            "sph",
-            format!("{tag}: first dense row (>0: pulled towards the light side)"),
-            format!("a_n h_l rho_l/P of the first dense row ({res})"),
-            sph.first_dense,
-            Cmp::Info,
-        ));
-        out.push(Row::new(
-            "fig1",
-            "sph",
-            format!("{tag}: SPH largest spurious force (any row, s/h_l={:.2})", sph.peak_s),
-            format!("max row |a_n| h_l rho_l/P ({res})"),
-            sph.peak,
-            Cmp::Info,
-        ));
-        if dim == 2 {
+                "SPH (Eq. 10)"
+            };
             out.push(Row::new(
                 "fig1",
-                "sph",
-                format!("{tag}: SPH largest force on one particle"),
-                format!("max particle |a_n| h_l rho_l/P ({res})"),
-                sph.peak_particle,
+                reference,
+                format!("{tag}: {what} repels the light particles next to the step"),
+                format!("a_n h_l rho_l/P of the first light row ({res})"),
+                sph.first_light,
+                Cmp::Above(0.0),
+            ));
+            out.push(Row::new(
+                "fig1",
+                reference,
+                format!("{tag}: {what} repulsion peak (issue: 0.13-0.26 at 1:2)"),
+                format!("max light-row a_n h_l rho_l/P ({res})"),
+                sph.peak_light,
+                // The issue's range is for Eq. 10 at 1:2; grad-h SPH is reported.
+                if ratio == 2.0 && reference == "sph-eq10" {
+                    Cmp::Within(SPH_PEAK_RANGE.0, SPH_PEAK_RANGE.1)
+                } else {
+                    Cmp::Info
+                },
+            ));
+            out.push(Row::new(
+                "fig1",
+                reference,
+                format!("{tag}: first dense row (>0: pulled towards the light side)"),
+                format!("a_n h_l rho_l/P of the first dense row ({res})"),
+                sph.first_dense,
                 Cmp::Info,
             ));
-        }
-        // Resolution independence of peak·h: the force grows as 1/h.
-        let peaks: Vec<f64> = sph_all.iter().map(|p| p.peak_light).collect();
-        if peaks.len() >= 2 {
-            let (lo, hi) = peaks
-                .iter()
-                .fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
-            let a_list: Vec<String> = sph_all.iter().map(|p| p.case.a.to_string()).collect();
             out.push(Row::new(
                 "fig1",
-                "sph",
-                format!("{tag}: SPH force grows as 1/h (does not converge away)"),
-                format!("max/min - 1 of repulsion peak*h, a={}", a_list.join(",")),
-                hi / lo - 1.0,
-                Cmp::Below(RESOLUTION_TOL),
+                reference,
+                format!(
+                    "{tag}: {what} largest spurious force (any row, s/h_l={:.2})",
+                    sph.peak_s
+                ),
+                format!("max row |a_n| h_l rho_l/P ({res})"),
+                sph.peak,
+                Cmp::Info,
             ));
+            if dim == 2 {
+                out.push(Row::new(
+                    "fig1",
+                    reference,
+                    format!("{tag}: {what} largest force on one particle"),
+                    format!("max particle |a_n| h_l rho_l/P ({res})"),
+                    sph.peak_particle,
+                    Cmp::Info,
+                ));
+            }
+            // Resolution independence of peak·h: the force grows as 1/h.
+            let peaks: Vec<f64> = sph_all.iter().map(|p| p.peak_light).collect();
+            if peaks.len() >= 2 {
+                let (lo, hi) = peaks
+                    .iter()
+                    .fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+                let a_list: Vec<String> = sph_all.iter().map(|p| p.case.a.to_string()).collect();
+                out.push(Row::new(
+                    "fig1",
+                    reference,
+                    format!("{tag}: {what} force grows as 1/h (does not converge away)"),
+                    format!("max/min - 1 of repulsion peak*h, a={}", a_list.join(",")),
+                    hi / lo - 1.0,
+                    Cmp::Below(RESOLUTION_TOL),
+                ));
+            }
         }
-        for other in ["cw03", "gsph1-linear", "gsph1-cubic", "gsph2-linear", "gsph2-cubic"] {
-            let Some(g) = finest(&of(other)) else { continue };
+        for other in [
+            "sph",
+            "cw03",
+            "cw03-m4",
+            "gsph1-linear",
+            "gsph1-cubic",
+            "gsph2-linear",
+            "gsph2-cubic",
+            "gsph1-cubictol",
+        ] {
+            let Some(g) = finest(&of(other)) else {
+                continue;
+            };
             let ratio_phys = g.peak_physical() / sph.peak_physical();
+            // Asserted at 1:2, where the issue's expectations are; 1:10 is reported.
             let cmp = match other {
-                "cw03" => Cmp::Info,
+                _ if ratio != 2.0 => Cmp::Info,
+                "sph" | "cw03" | "cw03-m4" | "gsph1-cubictol" => Cmp::Info,
                 "gsph1-cubic" | "gsph2-cubic" if dim == 2 => Cmp::Below(CUBIC_2D_MAX_RATIO),
                 _ => Cmp::Below(1.0),
             };
             out.push(Row::new(
                 "fig1",
-                format!("{other}/sph"),
-                if other == "cw03" {
+                format!("{other}/sph-eq10"),
+                if other == "sph" {
+                    format!("{tag}: grad-h SPH vs Eq. 10")
+                } else if other.starts_with("cw03") {
                     format!("{tag}: CW03 (SPH momentum form) vs SPH")
+                } else if other == "gsph1-cubictol" {
+                    format!("{tag}: diagnostic: cubic with round-off slopes zeroed")
                 } else {
                     format!("{tag}: I02 GSPH's spurious force is below SPH's")
                 },
@@ -615,7 +661,9 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         let worst = |f: &dyn Fn(&Profile) -> f64| -> (f64, String) {
             all.iter()
                 .map(|p| (f(p), short(&p.scheme)))
-                .fold((f64::NEG_INFINITY, String::new()), |a, b| if b.0 > a.0 { b } else { a })
+                .fold((f64::NEG_INFINITY, String::new()), |a, b| {
+                    if b.0 > a.0 { b } else { a }
+                })
         };
         let (v, who) = worst(&|p| p.net_force);
         out.push(Row::new(
@@ -653,15 +701,32 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             v,
             Cmp::Info,
         ));
-        let (v, who) = worst(&|p| (p.peak_b / p.peak_a - 1.0).abs());
+        let mirror = |p: &Profile| (p.peak_b / p.peak_a - 1.0).abs();
+        let (v, who) = worst(&|p| {
+            if p.scheme == "gsph1-cubictol" {
+                0.0
+            } else {
+                mirror(p)
+            }
+        });
         out.push(Row::new(
             "fig1",
-            format!("all (worst {who})"),
-            format!("{tag}: the two mirror-image interfaces agree"),
+            format!("library (worst {who})"),
+            format!("{tag}: the two mirror-image interfaces agree (cubic: round-off switch)"),
             "|peak_B/peak_A - 1|",
             v,
             Cmp::Info,
         ));
+        if let Some(p) = all.iter().find(|p| p.scheme == "gsph1-cubictol") {
+            out.push(Row::new(
+                "fig1",
+                "gsph1-cubictol",
+                format!("{tag}: mirror symmetry with round-off slopes zeroed"),
+                "|peak_B/peak_A - 1|",
+                mirror(p),
+                Cmp::Info,
+            ));
+        }
     }
     out
 }
@@ -715,8 +780,19 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
         files.push(path.display().to_string());
 
         let window = |r: &&ProfileRow| r.s.abs() <= 6.0;
+        // gsph2 equals gsph1 in this static state (P* = P0 for any reconstruction of ρ);
+        // the diagnostic cubic is in the CSV only.
+        const PLOTTED: [&str; 6] = [
+            "sph-eq10",
+            "sph",
+            "cw03",
+            "cw03-m4",
+            "gsph1-linear",
+            "gsph1-cubic",
+        ];
         let accel: Vec<Series> = set
             .iter()
+            .filter(|p| PLOTTED.contains(&p.scheme.as_str()))
             .enumerate()
             .map(|(k, p)| Series {
                 label: short(&p.scheme),
@@ -746,7 +822,7 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
         let mut dp = Vec::new();
         for (k, p) in set.iter().enumerate() {
             let sn = short(&p.scheme);
-            if sn == "sph" || sn == "gsph1-linear" {
+            if sn == "sph-eq10" || sn == "gsph1-linear" {
                 dp.push(Series {
                     label: format!("rho/rho_l {sn}"),
                     points: p.rows.iter().filter(window).map(|r| (r.s, r.rho)).collect(),

@@ -64,10 +64,13 @@ pub const NX_DEFAULT: usize = 40;
 /// The larger resolution of the ignored test.
 pub const NX_LARGE: usize = 80;
 
-/// The schemes of the figure.
-pub const SCHEMES: [&str; 4] = [
+/// The schemes of the figure: the library's specs and `cw03-m4`, the simplest GSPH with
+/// standard SPH's kernel (see [`crate::variants`]).
+pub const SCHEMES: [&str; 6] = [
     "sph",
+    "sph-eq10",
     "cw03/exact",
+    "cw03-m4",
     "gsph1/exact/linear",
     "gsph2/exact/linear",
 ];
@@ -109,7 +112,15 @@ impl Layout {
     /// ln²(Δx/Δy)_upper + ln²(Δx/Δy)_lower over b (upper rows) and the divisors c of 2ab.
     pub fn for_nx(nx: usize) -> Layout {
         let a = nx.max(4);
-        let mut best = (f64::INFINITY, Layout { a, b: a / 2, c: a, d: a });
+        let mut best = (
+            f64::INFINITY,
+            Layout {
+                a,
+                b: a / 2,
+                c: a,
+                d: a,
+            },
+        );
         let b_lo = ((0.8 * a as f64 / 2.0).floor() as usize).max(2);
         let b_hi = (1.25 * a as f64 / 2.0).ceil() as usize;
         for b in b_lo..=b_hi {
@@ -193,7 +204,11 @@ impl DampingRun {
         for k in 1..self.ratio.len() {
             if self.ratio[k] < level {
                 let (r0, r1) = (self.ratio[k - 1], self.ratio[k]);
-                let w = if r0 != r1 { (r0 - level) / (r0 - r1) } else { 1.0 };
+                let w = if r0 != r1 {
+                    (r0 - level) / (r0 - r1)
+                } else {
+                    1.0
+                };
                 return self.times[k - 1] + w.clamp(0.0, 1.0) * (self.times[k] - self.times[k - 1]);
             }
         }
@@ -311,17 +326,20 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
         let n = sc.x.len();
         let eos = IdealGas::new(T::c(GAMMA)).map_err(|e| e.to_string())?;
         let p0 = 1.0 / GAMMA; // ρ_u c_u² / γ with ρ_u = c_u = 1
-        let x: Vec<SVector<T, 2>> = sc
-            .x
-            .iter()
-            .map(|p| SVector::<T, 2>::new(T::c(p[0]), T::c(p[1])))
-            .collect();
+        let x: Vec<SVector<T, 2>> =
+            sc.x.iter()
+                .map(|p| SVector::<T, 2>::new(T::c(p[0]), T::c(p[1])))
+                .collect();
         let u: Vec<T> = sc
             .rho0
             .iter()
             .map(|&r| T::c(p0 / ((GAMMA - 1.0) * r)))
             .collect();
-        let h: Vec<T> = sc.rho0.iter().map(|&r| T::c(eta * (sc.m / r).sqrt())).collect();
+        let h: Vec<T> = sc
+            .rho0
+            .iter()
+            .map(|&r| T::c(eta * (sc.m / r).sqrt()))
+            .collect();
         let particles = Particles::new(x, vec![SVector::zeros(); n], vec![T::c(sc.m); n], u, h)
             .and_then(|p| p.with_tags((0..n as u32).collect()))
             .map_err(|e| e.to_string())?;
@@ -358,7 +376,13 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
                 .x
                 .iter()
                 .zip(&sim.particles.tag)
-                .map(|(p, &t)| (p[0].to_f64(), p[1].to_f64(), meta[t as usize].layer as usize))
+                .map(|(p, &t)| {
+                    (
+                        p[0].to_f64(),
+                        p[1].to_f64(),
+                        meta[t as usize].layer as usize,
+                    )
+                })
                 .collect(),
         };
         // Segments end exactly at the snapshot times.
@@ -462,45 +486,55 @@ pub struct SchemeRun {
     pub snapshots: Vec<Snapshot>,
 }
 
-fn short(label: &str) -> String {
-    let parts: Vec<&str> = label.split('/').collect();
-    match parts[0] {
-        "gsph1" | "gsph2" => format!("{}-{}", parts[0], parts.get(2).unwrap_or(&"")),
-        p => p.to_string(),
-    }
+use crate::variants::short;
+
+/// Runs the named scheme (a spec or a variant of [`crate::variants`]) to 4 t_sc at `nx`.
+pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun, String> {
+    let (run, snapshots) = crate::variants::visit::<f64, 2, _>(
+        name,
+        Run {
+            lay: Layout::for_nx(nx),
+            t_end: 4.0,
+            snaps: &SNAPSHOTS,
+            eq,
+        },
+    )??;
+    Ok(SchemeRun {
+        label: short(name),
+        run,
+        snapshots,
+    })
 }
 
 /// Runs every scheme of the figure to 4 t_sc at `nx`.
 pub fn run_all(nx: usize, eq: Equilibrium) -> Result<Vec<SchemeRun>, String> {
-    SCHEMES
-        .iter()
-        .map(|s| {
-            let spec: SchemeSpec = s.parse().map_err(|e| format!("{e}"))?;
-            let (run, snapshots) = run_damping_full::<f64>(&spec, nx, 4.0, &SNAPSHOTS, eq)?;
-            Ok(SchemeRun {
-                label: short(s),
-                run,
-                snapshots,
-            })
-        })
-        .collect()
+    SCHEMES.iter().map(|s| run_named(s, nx, eq)).collect()
 }
 
 /// The rows of Fig. 2 from the runs.
 pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
     use thresholds::*;
     let mut out = Vec::new();
-    let sph = runs.iter().find(|r| r.label == "sph");
+    let sphs: Vec<&SchemeRun> = runs
+        .iter()
+        .filter(|r| r.label == "sph" || r.label == "sph-eq10")
+        .collect();
     for r in runs {
         let d = &r.run;
         let name = r.label.as_str();
         let n_tag = format!("N={}", d.n);
         match name {
-            "sph" | "cw03" => {
+            "sph" | "sph-eq10" | "cw03" | "cw03-m4" | "sph-gauss" => {
                 out.push(Row::new(
                     "fig2",
                     name,
-                    "SPH-form momentum damps the interface (ratio < 0.2 before 3.2 t_sc)",
+                    match name {
+                        "sph" => "SPH (grad-h) damps the interface (ratio < 0.2 before 3.2 t_sc)",
+                        "sph-eq10" => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
+                        "cw03-m4" => "simplest GSPH (SPH's M4 kernel) damps it too",
+                        "cw03" => "simplest GSPH (library: Gaussian, eta 1.5) damps it too",
+                        _ => "SPH-form momentum damps the interface",
+                    },
                     format!("first t/t_sc with ratio < {SPH_LOW} ({n_tag})"),
                     d.first_below(SPH_LOW),
                     Cmp::Below(SPH_LOW_BY),
@@ -531,10 +565,10 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
                     d.min_ratio(),
                     Cmp::Above(0.0),
                 ));
-                if let Some(s) = sph {
+                for s in &sphs {
                     out.push(Row::new(
                         "fig2",
-                        format!("{name} - sph"),
+                        format!("{name} - {}", s.label),
                         "at 2.7 t_sc I02 GSPH's ratio exceeds SPH's by 0.5",
                         "ratio difference at 2.7 t_sc",
                         d.ratio_at(2.7) - s.run.ratio_at(2.7),
@@ -544,7 +578,7 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
             }
         }
         for t in [1.3, 2.7, 4.0] {
-            if name != "sph" && name != "cw03" && t != 1.3 {
+            if name.starts_with("gsph") && t != 1.3 {
                 continue; // asserted above
             }
             out.push(Row::new(
@@ -611,7 +645,10 @@ pub fn write_outputs(runs: &[SchemeRun], dir: &Path, suffix: &str) -> Result<Vec
     for r in runs {
         for s in &r.snapshots {
             for &(x, y, l) in &s.points {
-                snap_csv.push_str(&format!("{},{:.3},{:.6e},{:.6e},{}\n", r.label, s.t, x, y, l));
+                snap_csv.push_str(&format!(
+                    "{},{:.3},{:.6e},{:.6e},{}\n",
+                    r.label, s.t, x, y, l
+                ));
             }
         }
     }
@@ -631,7 +668,13 @@ pub fn write_outputs(runs: &[SchemeRun], dir: &Path, suffix: &str) -> Result<Vec
             })
             .collect()
     };
-    let mut ratio_series = series(&|d| d.times.iter().copied().zip(d.ratio.iter().copied()).collect());
+    let mut ratio_series = series(&|d| {
+        d.times
+            .iter()
+            .copied()
+            .zip(d.ratio.iter().copied())
+            .collect()
+    });
     ratio_series.push(Series {
         label: String::new(),
         points: vec![(0.0, 0.0), (4.0, 0.0)],

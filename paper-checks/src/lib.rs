@@ -5,3 +5,4 @@ pub mod fig1;
 pub mod fig2;
 pub mod plot;
 pub mod report;
+pub mod variants;

@@ -96,7 +96,15 @@ pub fn fmt_num(v: f64) -> String {
 
 /// The rows as an aligned text table.
 pub fn table(rows: &[Row]) -> String {
-    let head = ["check", "scheme", "claim", "metric", "value", "threshold", "result"];
+    let head = [
+        "check",
+        "scheme",
+        "claim",
+        "metric",
+        "value",
+        "threshold",
+        "result",
+    ];
     let cells: Vec<[String; 7]> = rows
         .iter()
         .map(|r| {

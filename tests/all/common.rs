@@ -40,7 +40,8 @@ pub fn random_box<const D: usize>(
     let mut rng = Rng(seed);
     let len = 1.0;
     let dx = len / n as f64;
-    let domain = Domain::uniform(SVector::zeros(), SVector::repeat(len), Boundary::Periodic).unwrap();
+    let domain =
+        Domain::uniform(SVector::zeros(), SVector::repeat(len), Boundary::Periodic).unwrap();
     let mut x = lattice(SVector::zeros(), SVector::repeat(len), [n; D]);
     for p in &mut x {
         for a in 0..D {
@@ -51,7 +52,9 @@ pub fn random_box<const D: usize>(
     let eos = IdealGas::new(5.0 / 3.0).unwrap();
     let v = (0..np).map(|_| rng.vector::<D>(-vamp, vamp)).collect();
     let m = vec![dx.powi(D as i32); np];
-    let u = (0..np).map(|_| eos.energy(1.0, 1.0) * rng.range(0.9, 1.1)).collect();
+    let u = (0..np)
+        .map(|_| eos.energy(1.0, 1.0) * rng.range(0.9, 1.1))
+        .collect();
     let p = Particles::new(x, v, m, u, vec![eta * dx; np]).unwrap();
     (domain, eos, p)
 }

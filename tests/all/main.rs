@@ -1,6 +1,7 @@
 //! The integration tests of gsph, one binary split into modules.
 
 mod common;
+mod custom_scheme;
 mod density;
 mod interpolant;
 mod kernel;
@@ -8,4 +9,5 @@ mod limiter;
 mod neighbours;
 mod riemann;
 mod schemes;
+mod sod;
 mod validation;

@@ -18,12 +18,42 @@ use crate::common::random_box;
 /// Calls `f` with every scheme family (and a spread of solvers and interpolants).
 macro_rules! for_each_scheme {
     (|$s:ident, $eta:ident| $body:expr) => {{
-        { let $s = StandardSph::new(CubicSpline, 1.2); let $eta = 1.2; $body }
-        { let $s = Gsph::cw03(Gaussian, Exact::default(), 1.5); let $eta = 1.5; $body }
-        { let $s = Gsph::i02(Gaussian, Linear, Exact::default(), Order::First, 1.5); let $eta = 1.5; $body }
-        { let $s = Gsph::i02(Gaussian, Linear, Hllc, Order::Second, 1.5); let $eta = 1.5; $body }
-        { let $s = Gsph::i02(Gaussian, Cubic::default(), VanLeer::default(), Order::Second, 1.5); let $eta = 1.5; $body }
-        { let $s = Gsph::i02(Gaussian, Linear, Acoustic, Order::Second, 1.5); let $eta = 1.5; $body }
+        {
+            let $s = StandardSph::new(CubicSpline, 1.2);
+            let $eta = 1.2;
+            $body
+        }
+        {
+            let $s = Gsph::cw03(Gaussian, Exact::default(), 1.5);
+            let $eta = 1.5;
+            $body
+        }
+        {
+            let $s = Gsph::i02(Gaussian, Linear, Exact::default(), Order::First, 1.5);
+            let $eta = 1.5;
+            $body
+        }
+        {
+            let $s = Gsph::i02(Gaussian, Linear, Hllc, Order::Second, 1.5);
+            let $eta = 1.5;
+            $body
+        }
+        {
+            let $s = Gsph::i02(
+                Gaussian,
+                Cubic::default(),
+                VanLeer::default(),
+                Order::Second,
+                1.5,
+            );
+            let $eta = 1.5;
+            $body
+        }
+        {
+            let $s = Gsph::i02(Gaussian, Linear, Acoustic, Order::Second, 1.5);
+            let $eta = 1.5;
+            $body
+        }
     }};
 }
 
@@ -35,16 +65,27 @@ fn no_sort() -> RunConfig {
 }
 
 /// Relative momentum drift and relative energy drift over `steps` steps of a random periodic box.
-fn drifts<S: ForceScheme<f64, D>, const D: usize>(s: S, eta: f64, seed: u64, n: usize, steps: usize) -> (f64, f64) {
+fn drifts<S: ForceScheme<f64, D>, const D: usize>(
+    s: S,
+    eta: f64,
+    seed: u64,
+    n: usize,
+    steps: usize,
+) -> (f64, f64) {
     let (domain, eos, p) = random_box::<D>(seed, n, 0.3, eta);
     let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
     let t0 = totals(&sim.particles);
-    let scale: f64 = (0..sim.particles.len()).map(|i| sim.particles.m[i] * sim.particles.v[i].norm()).sum();
+    let scale: f64 = (0..sim.particles.len())
+        .map(|i| sim.particles.m[i] * sim.particles.v[i].norm())
+        .sum();
     for _ in 0..steps {
         sim.advance(f64::INFINITY).unwrap();
     }
     let t1 = totals(&sim.particles);
-    ((t1.momentum - t0.momentum).norm() / scale, (t1.energy() - t0.energy()).abs() / t0.energy())
+    (
+        (t1.momentum - t0.momentum).norm() / scale,
+        (t1.energy() - t0.energy()).abs() / t0.energy(),
+    )
 }
 
 /// Momentum is conserved to round-off for every scheme (periodic box, random velocities);
@@ -60,15 +101,20 @@ fn conservation_in_periodic_box() {
             let (dp1, de1) = drifts::<_, 1>(s, eta, seed, 64, 15);
             let (dp2, de2) = drifts::<_, 2>(s, eta, seed, 16, 15);
             if dp1 > 1e-13 || dp2 > 1e-13 {
-                out = TestResult::error(format!("{name}: momentum drift {dp1:e} (1-D), {dp2:e} (2-D)"));
+                out = TestResult::error(format!(
+                    "{name}: momentum drift {dp1:e} (1-D), {dp2:e} (2-D)"
+                ));
             }
             if gsph && (de1 > 1e-13 || de2 > 1e-13) {
-                out = TestResult::error(format!("{name}: energy drift {de1:e} (1-D), {de2:e} (2-D)"));
+                out =
+                    TestResult::error(format!("{name}: energy drift {de1:e} (1-D), {de2:e} (2-D)"));
             }
         });
         out
     }
-    QuickCheck::new().tests(3).quickcheck(check as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(3)
+        .quickcheck(check as fn(u64) -> TestResult);
 }
 
 /// Standard SPH with KDK conserves energy to the integrator's truncation error: over 15 steps
@@ -78,7 +124,10 @@ fn standard_sph_energy_bound() {
     for seed in [1, 2] {
         let (_, de1) = drifts::<_, 1>(StandardSph::new(CubicSpline, 1.2), 1.2, seed, 64, 15);
         let (_, de2) = drifts::<_, 2>(StandardSph::new(CubicSpline, 1.2), 1.2, seed, 16, 15);
-        assert!(de1 < 1e-4 && de2 < 1e-4, "energy drift {de1:e} (1-D), {de2:e} (2-D)");
+        assert!(
+            de1 < 1e-4 && de2 < 1e-4,
+            "energy drift {de1:e} (1-D), {de2:e} (2-D)"
+        );
     }
 }
 
@@ -94,28 +143,45 @@ fn pair_forces_are_antisymmetric() {
         let m = (0..k).map(|_| rng.range(0.5, 2.0)).collect();
         let u = (0..k).map(|_| rng.range(0.5, 2.0)).collect();
         let h = (0..k).map(|_| rng.range(0.1, 0.2)).collect();
-        let domain = Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Open).unwrap();
+        let domain =
+            Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Open).unwrap();
         let base = Particles::new(x, v, m, u, h).unwrap();
         let mut out = TestResult::passed();
         for_each_scheme!(|s, _eta| {
             let mut s = s;
             s.h_mode = gsph::density::HMode::Fixed;
             let name = ForceScheme::<f64, D>::name(&s);
-            let mut sim = Simulation::new(s, domain, IdealGas::new(1.4).unwrap(), base.clone(), no_sort()).unwrap();
+            let mut sim = Simulation::new(
+                s,
+                domain,
+                IdealGas::new(1.4).unwrap(),
+                base.clone(),
+                no_sort(),
+            )
+            .unwrap();
             sim.evaluate().unwrap();
             let p = &sim.particles;
             let a = &sim.derivatives.a;
             let net: SVector<f64, D> = (0..k).map(|i| a[i] * p.m[i]).sum();
             let scale: f64 = (0..k).map(|i| (a[i] * p.m[i]).norm()).sum();
             if scale == 0.0 || net.norm() > 1e-14 * scale {
-                out = TestResult::error(format!("{name} D={D}: net force {:e} of {scale:e}", net.norm()));
+                out = TestResult::error(format!(
+                    "{name} D={D}: net force {:e} of {scale:e}",
+                    net.norm()
+                ));
             }
         });
         out
     }
-    QuickCheck::new().tests(30).quickcheck(check::<1> as fn(u64) -> TestResult);
-    QuickCheck::new().tests(30).quickcheck(check::<2> as fn(u64) -> TestResult);
-    QuickCheck::new().tests(30).quickcheck(check::<3> as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(30)
+        .quickcheck(check::<1> as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(30)
+        .quickcheck(check::<2> as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(30)
+        .quickcheck(check::<3> as fn(u64) -> TestResult);
 }
 
 /// A uniform state (lattice, uniform ρ, P, v) stays uniform: after 10 steps every density is
@@ -125,13 +191,22 @@ fn uniform_state_stays_uniform() {
     fn run<S: ForceScheme<f64, D>, const D: usize>(s: S, eta: f64) {
         let n = if D == 1 { 64 } else { 16 };
         let dx = 1.0 / n as f64;
-        let domain = Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic).unwrap();
+        let domain =
+            Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic).unwrap();
         let x = lattice(SVector::zeros(), SVector::repeat(1.0), [n; D]);
         let np = x.len();
         let v0 = SVector::<f64, D>::from_fn(|a, _| 0.3 - 0.1 * a as f64);
-        let p = Particles::new(x.clone(), vec![v0; np], vec![dx.powi(D as i32); np], vec![1.5; np], vec![eta * dx; np]).unwrap();
+        let p = Particles::new(
+            x.clone(),
+            vec![v0; np],
+            vec![dx.powi(D as i32); np],
+            vec![1.5; np],
+            vec![eta * dx; np],
+        )
+        .unwrap();
         let name = s.name();
-        let mut sim = Simulation::new(s, domain, IdealGas::new(5.0 / 3.0).unwrap(), p, no_sort()).unwrap();
+        let mut sim =
+            Simulation::new(s, domain, IdealGas::new(5.0 / 3.0).unwrap(), p, no_sort()).unwrap();
         let rho0 = {
             sim.refresh().unwrap();
             sim.particles.rho[0]
@@ -143,9 +218,19 @@ fn uniform_state_stays_uniform() {
         let t = sim.time;
         for i in 0..np {
             let moved = domain.separation(&sim.particles.x[i], &x[i]) - v0 * t;
-            assert!(moved.norm() < 1e-12, "{name} D={D}: particle {i} drifted by {:e}", moved.norm());
-            assert!((sim.particles.rho[i] / rho0 - 1.0).abs() < 1e-12, "{name} D={D}: density changed");
-            assert!((sim.particles.v[i] - v0).norm() < 1e-12, "{name} D={D}: velocity changed");
+            assert!(
+                moved.norm() < 1e-12,
+                "{name} D={D}: particle {i} drifted by {:e}",
+                moved.norm()
+            );
+            assert!(
+                (sim.particles.rho[i] / rho0 - 1.0).abs() < 1e-12,
+                "{name} D={D}: density changed"
+            );
+            assert!(
+                (sim.particles.v[i] - v0).norm() < 1e-12,
+                "{name} D={D}: velocity changed"
+            );
         }
     }
     for_each_scheme!(|s, eta| {
@@ -173,15 +258,26 @@ fn galilean_invariance() {
         for _ in 0..10 {
             let da = a.advance(f64::INFINITY).unwrap().dt;
             let db = b.advance(f64::INFINITY).unwrap().dt;
-            assert!((da - db).abs() <= 1e-12 * da, "{name}: steps differ {da} {db}");
+            assert!(
+                (da - db).abs() <= 1e-12 * da,
+                "{name}: steps differ {da} {db}"
+            );
         }
         let t = a.time;
         let vmax = a.particles.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
         for i in 0..a.particles.len() {
             let dx = domain.separation(&b.particles.x[i], &a.particles.x[i]) - boost * t;
             let dv = b.particles.v[i] - a.particles.v[i] - boost;
-            assert!(dx.norm() < 1e-9, "{name} D={D}: particle {i} offset {:e}", dx.norm());
-            assert!(dv.norm() < 1e-9 * (1.0 + vmax), "{name} D={D}: particle {i} velocity {:e}", dv.norm());
+            assert!(
+                dx.norm() < 1e-9,
+                "{name} D={D}: particle {i} offset {:e}",
+                dx.norm()
+            );
+            assert!(
+                dv.norm() < 1e-9 * (1.0 + vmax),
+                "{name} D={D}: particle {i} velocity {:e}",
+                dv.norm()
+            );
         }
     }
     for_each_scheme!(|s, eta| {
@@ -200,10 +296,22 @@ fn time_step_collapse_is_reported() {
         ..no_sort()
     };
     let before = p.clone();
-    let mut sim = Simulation::new(Gsph::cw03(Gaussian, Exact::default(), 1.5), domain, eos, p, config).unwrap();
+    let mut sim = Simulation::new(
+        Gsph::cw03(Gaussian, Exact::default(), 1.5),
+        domain,
+        eos,
+        p,
+        config,
+    )
+    .unwrap();
     let err = sim.advance(10.0).unwrap_err();
     match err {
-        Error::TimeStepCollapse { dt, dt_min, when: Some(w), .. } => {
+        Error::TimeStepCollapse {
+            dt,
+            dt_min,
+            when: Some(w),
+            ..
+        } => {
             assert!(dt < dt_min);
             assert_eq!((w.step, w.time), (0, 0.0));
         }
@@ -228,13 +336,21 @@ fn riemann_failure_is_reported() {
     let mut sim = Simulation::new(s, tube.domain, tube.eos, tube.particles, no_sort()).unwrap();
     let err = sim.run_until(0.2, |_| true).unwrap_err();
     match &err {
-        Error::Riemann { i, j, when: Some(_), .. } => {
+        Error::Riemann {
+            i,
+            j,
+            when: Some(_),
+            ..
+        } => {
             // The failing pair straddles the interface (the only place with a pressure jump).
             let x = &sim.particles.x;
             assert!(x[*i][0] * x[*j][0] < 0.0, "{err}");
         }
         e => panic!("unexpected {e}"),
     }
-    assert!(err.to_string().contains("Riemann solver failed for pair"), "{err}");
+    assert!(
+        err.to_string().contains("Riemann solver failed for pair"),
+        "{err}"
+    );
     assert_eq!(err.quantity(), Some(Quantity::Pressure));
 }

@@ -1,6 +1,8 @@
 //! The speed–accuracy chart: error against wall time for a matrix of scheme × Riemann solver ×
-//! interpolant × order × precision × resolution on the 1-D Sod tube (L1 error of the density at
-//! t = 0.2 against the exact solution), with the Pareto front of all runs.
+//! interpolant × order × precision × resolution on (a) the 1-D Sod tube (L1 error of the density
+//! at t = 0.2 against the exact solution) and (b) the Fig. 2 damping test of CIN10
+//! ([`paper_checks::fig2::run_damping`]; error |1 − A(4 t_sc)/A(0)|, the interface amplitude
+//! lost by 4 sound-crossing times), with the Pareto front of all runs of each test.
 //!
 //! cargo run --release -p paper-checks --bin speed-accuracy [-- --out <dir> --quick]
 //!
@@ -11,12 +13,15 @@
 //! machine); the CSV also holds the CPU time and the run-queue wait of the run (Linux), which
 //! tell whether a run was slowed by other load.
 //!
-//! Matrices: `--quick` runs 10 variants (the four families with the exact solver and linear
-//! interpolant in f64, the other three solvers and the cubic interpolant for second-order GSPH,
-//! the cubic interpolant for first order, and second order in f32) at N ≈ 100, 200, 400, 800:
-//! about a minute on one free core. The full matrix runs all 21 scheme variants in f32 and
-//! f64 at N ≈ 100 … 1600 (`--max-n` raises the top resolution; each doubling of N costs 4×):
-//! about 25 minutes on one free core.
+//! Matrices: `--quick` runs, on the Sod tube, 10 variants (the four families with the exact
+//! solver and linear interpolant in f64, the other three solvers and the cubic interpolant for
+//! second-order GSPH, the cubic interpolant for first order, and second order in f32) at
+//! N ≈ 100, 200, 400, 800, and the damping test for the four families at nx = 16, 24, 32:
+//! about 2 minutes on one free core (with the library's costs of this writing). The full
+//! matrix runs all 21 scheme variants in f32 and f64 on the Sod tube at N ≈ 100 … 1600
+//! (`--max-n` raises the top resolution; each doubling of N costs 4×) and the 10 quick
+//! variants on the damping test at nx = 16 … 64 (`--max-nx`, up to 128): about 45 minutes on
+//! one free core. `--no-damping` skips (b).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -25,17 +30,24 @@ use std::time::Instant;
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
 use gsph::{ForceScheme, Real, RunConfig, Simulation};
+use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
 
 const HELP: &str = "\
-speed-accuracy: L1(rho) of the Sod tube at t = 0.2 against wall time, for scheme x solver x
-interpolant x order x precision x resolution, with the Pareto front
+speed-accuracy: error against wall time for scheme x solver x interpolant x order x
+precision x resolution, with the Pareto fronts: L1(rho) of the Sod tube at t = 0.2
+
+(a), and the Fig. 2 damping test, |1 - A(4 t_sc)/A(0)| against wall time (b)
 
 Options:
   --out <dir>      output directory (default out/speed-accuracy)
-  --quick          10 variants at N = 100..800 (about a minute); default: the full matrix
-  --max-n <n>      largest N of the resolution ladder 100, 200, 400, ... (default 800 with
-                   --quick, 1600 otherwise)
+  --quick          Sod: 10 variants at N = 100..800; damping: 4 families at nx = 16..32
+                   (about 2 minutes); default: the full matrix (about 45 minutes)
+  --max-n <n>      largest N of the Sod ladder 100, 200, 400, ... (default 800 with --quick,
+                   1600 otherwise)
+  --max-nx <nx>    largest nx of the damping ladder 16, 24, 32, 48, 64, 96, 128 (default 32
+                   with --quick, 64 otherwise)
+  --no-damping     skip the damping test
   --threads <k>    rayon threads per run (default 1)
   --help           this text";
 
@@ -150,14 +162,90 @@ fn task_times() -> Option<(f64, f64)> {
     Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
 }
 
+/// Which test a run belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Test {
+    /// 1-D Sod tube, error L1(ρ) at t = 0.2.
+    Sod,
+    /// Fig. 2 damping test (2-D), error |1 − A(4 t_sc)/A(0)|.
+    Damping,
+}
+
+impl Test {
+    fn as_str(self) -> &'static str {
+        match self {
+            Test::Sod => "sod",
+            Test::Damping => "damping",
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 struct Outcome {
     n: usize,
     steps: u64,
     wall: f64,
     cpu: Option<(f64, f64)>,
-    l1: [f64; 3],
-    neighbours: (f64, f64),
+    /// The error plotted: L1(ρ) (Sod) or |1 − A(4 t_sc)/A(0)| (damping).
+    error: f64,
+    /// L1 of ρ, u, P (Sod).
+    l1: Option<[f64; 3]>,
+    /// A(4 t_sc)/A(0) and the sampled ratio over time (damping).
+    ratio: Option<(f64, Vec<(f64, f64)>)>,
+    neighbours: Option<(f64, f64)>,
+}
+
+/// End of the damping test, in sound-crossing times.
+const DAMPING_T_END: f64 = 4.0;
+
+fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result<Outcome, String> {
+    let spec = variant.spec;
+    let precision = variant.precision;
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        pool.install(|| {
+            let before = task_times();
+            let run = match precision {
+                Precision::F64 => fig2::run_damping(&spec, nx, DAMPING_T_END),
+                Precision::F32 => fig2::run_damping_f32(&spec, nx, DAMPING_T_END),
+            }?;
+            // CPU time of the whole call (setup included; the wall time is the run's own).
+            let cpu = match (before, task_times()) {
+                (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+                _ => None,
+            };
+            let ratio = run.ratio_at(DAMPING_T_END);
+            let series: Vec<(f64, f64)> = run
+                .times
+                .iter()
+                .copied()
+                .zip(run.ratio.iter().copied())
+                .collect();
+            Ok(Outcome {
+                n: run.n,
+                steps: run.steps,
+                wall: run.wall_s,
+                cpu,
+                error: (1.0 - ratio).abs(),
+                l1: None,
+                ratio: Some((ratio, series)),
+                neighbours: None,
+            })
+        })
+    }));
+    match r {
+        Ok(r) => r,
+        Err(e) => Err(panic_message(e)),
+    }
+}
+
+fn panic_message(e: Box<dyn std::any::Any + Send>) -> String {
+    format!(
+        "panic: {}",
+        e.downcast_ref::<String>()
+            .cloned()
+            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default()
+    )
 }
 
 struct Sod {
@@ -179,9 +267,7 @@ impl<T: Real> SchemeVisitor<T, 1> for Sod {
         .map_err(|e| e.to_string())?;
         let before = task_times();
         let start = Instant::now();
-        let steps = sim
-            .run_until(T_END, |_| true)
-            .map_err(|e| e.to_string())?;
+        let steps = sim.run_until(T_END, |_| true).map_err(|e| e.to_string())?;
         let wall = start.elapsed().as_secs_f64();
         let cpu = match (before, task_times()) {
             (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
@@ -193,8 +279,10 @@ impl<T: Real> SchemeVisitor<T, 1> for Sod {
             steps,
             wall,
             cpu,
-            l1: [l1.rho, l1.u, l1.p],
-            neighbours: sim.neighbour_counts(),
+            error: l1.rho,
+            l1: Some([l1.rho, l1.u, l1.p]),
+            ratio: None,
+            neighbours: Some(sim.neighbour_counts()),
         })
     }
 }
@@ -211,17 +299,12 @@ fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outc
     }));
     match r {
         Ok(r) => r,
-        Err(e) => Err(format!(
-            "panic: {}",
-            e.downcast_ref::<String>()
-                .cloned()
-                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default()
-        )),
+        Err(e) => Err(panic_message(e)),
     }
 }
 
 struct Row {
+    test: Test,
     variant: Variant,
     n_requested: usize,
     result: Result<Outcome, String>,
@@ -231,7 +314,7 @@ struct Row {
 impl Row {
     fn point(&self) -> Option<(f64, f64)> {
         let o = self.result.as_ref().ok()?;
-        let err = o.l1[0];
+        let err = o.error;
         (err.is_finite() && err > 0.0 && o.wall > 0.0).then_some((o.wall, err))
     }
 }
@@ -250,14 +333,15 @@ fn csv_escape(s: &str) -> String {
 fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     let mut s = String::from(
         "test,variant,family,solver,interp,order,precision,n_requested,n,steps,wall_s,cpu_s,\
-         runqueue_wait_s,particle_steps_per_s,us_per_particle_step,l1_rho,l1_u,l1_p,\
-         neighbours_density,neighbours_force,pareto,failure\n",
+         runqueue_wait_s,particle_steps_per_s,us_per_particle_step,error,l1_rho,l1_u,l1_p,\
+         damping_ratio_4tsc,neighbours_density,neighbours_force,pareto,failure\n",
     );
     for r in rows {
         let sp = r.variant.spec;
         let _ = write!(
             s,
-            "sod,{},{},{},{},{},{},{},",
+            "{},{},{},{},{},{},{},{},",
+            r.test.as_str(),
             csv_escape(&r.variant.label()),
             sp.family.as_str(),
             if sp.family == Family::Sph {
@@ -277,28 +361,33 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         match &r.result {
             Ok(o) => {
                 let ps = o.n as f64 * o.steps as f64;
+                let opt = |v: Option<f64>, f: fn(f64) -> String| v.map(f).unwrap_or_default();
                 let (cpu, wait) = match o.cpu {
                     Some((c, w)) => (format!("{c:.6}"), format!("{w:.6}")),
                     None => (String::new(), String::new()),
                 };
+                let e = |v: f64| format!("{v:e}");
+                let f2 = |v: f64| format!("{v:.2}");
                 let _ = writeln!(
                     s,
-                    "{},{},{:.6},{cpu},{wait},{:.1},{:.4},{:e},{:e},{:e},{:.2},{:.2},{},",
+                    "{},{},{:.6},{cpu},{wait},{:.1},{:.4},{:e},{},{},{},{},{},{},{},",
                     o.n,
                     o.steps,
                     o.wall,
                     ps / o.wall,
                     1e6 * o.wall / ps,
-                    o.l1[0],
-                    o.l1[1],
-                    o.l1[2],
-                    o.neighbours.0,
-                    o.neighbours.1,
+                    o.error,
+                    opt(o.l1.map(|l| l[0]), e),
+                    opt(o.l1.map(|l| l[1]), e),
+                    opt(o.l1.map(|l| l[2]), e),
+                    opt(o.ratio.as_ref().map(|r| r.0), |v| format!("{v:.6}")),
+                    opt(o.neighbours.map(|n| n.0), f2),
+                    opt(o.neighbours.map(|n| n.1), f2),
                     u8::from(r.pareto)
                 );
             }
             Err(e) => {
-                let _ = writeln!(s, ",,,,,,,,,,,,0,{}", csv_escape(e));
+                let _ = writeln!(s, ",,,,,,,,,,,,,,,0,{}", csv_escape(e));
             }
         }
     }
@@ -324,14 +413,14 @@ fn front_series(front: &[(f64, f64)]) -> Series {
 }
 
 /// One line+marker series per variant in `chosen` (those that ran), x = wall time or N.
-fn variant_series(rows: &[Row], chosen: &[Variant], by_n: bool) -> Vec<Series> {
+fn variant_series(rows: &[Row], test: Test, chosen: &[Variant], by_n: bool) -> Vec<Series> {
     chosen
         .iter()
         .enumerate()
         .filter_map(|(k, var)| {
             let mut pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r.variant == *var)
+                .filter(|r| r.test == test && r.variant == *var)
                 .filter_map(|r| {
                     let (wall, err) = r.point()?;
                     let n = r.result.as_ref().ok()?.n as f64;
@@ -349,34 +438,42 @@ fn variant_series(rows: &[Row], chosen: &[Variant], by_n: bool) -> Vec<Series> {
         .collect()
 }
 
-fn chart(title: &str, by_n: bool, mut series: Vec<Series>, front: Option<&[(f64, f64)]>) -> Cell {
-    if let Some(f) = front {
-        series.push(front_series(f));
-    }
-    // Log ranges with head room above the data, so that the legend (placed in the emptiest
-    // corner) sits above the points rather than on them.
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
+/// Log ranges with head room above the data, so that the legend (placed in the emptiest
+/// corner) sits above the points rather than on them.
+fn ranges(series: &[Series], log_y: bool) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, 0.0f64, f64::MAX, f64::MIN);
     for &(x, y) in series.iter().flat_map(|s| s.points.iter()) {
-        if x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite() {
+        if x > 0.0 && x.is_finite() && y.is_finite() && (!log_y || y > 0.0) {
             (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
         }
     }
-    let (x_range, y_range) = if x1 > 0.0 {
-        (
-            Some((x0 / 1.4, x1 * 1.4)),
-            Some((y0 / 1.4, y1 * (y1 / y0).max(1.5).powf(0.9))),
-        )
+    if x1 <= 0.0 {
+        return (None, None);
+    }
+    let y = if log_y {
+        (y0 / 1.4, y1 * (y1 / y0).max(1.5).powf(0.9))
     } else {
-        (None, None)
+        let span = (y1 - y0).max(0.1);
+        (y0 - 0.05 * span, y1 + 0.9 * span)
     };
+    (Some((x0 / 1.4, x1 * 1.4)), Some(y))
+}
+
+fn chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    mut series: Vec<Series>,
+    front: Option<&[(f64, f64)]>,
+) -> Cell {
+    if let Some(f) = front {
+        series.push(front_series(f));
+    }
+    let (x_range, y_range) = ranges(&series, true);
     Cell::Chart(Panel {
         title: title.into(),
-        x_label: if by_n {
-            "N (particles)".into()
-        } else {
-            "wall time per run [s]".into()
-        },
-        y_label: "L1(ρ) at t = 0.2".into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
         log_x: true,
         log_y: true,
         x_range,
@@ -386,17 +483,33 @@ fn chart(title: &str, by_n: bool, mut series: Vec<Series>, front: Option<&[(f64,
     })
 }
 
-fn figure(rows: &[Row], front: &[(f64, f64)], threads: usize) -> Figure {
+const WALL: &str = "wall time per run [s]";
+const SOD_ERR: &str = "Sod L1(ρ) at t = 0.2";
+const DAMP_ERR: &str = "damping |1 − A(4 t_sc)/A(0)|";
+
+fn figure(
+    rows: &[Row],
+    fronts: &[(Test, Vec<(f64, f64)>)],
+    damping_vars: &[Variant],
+    threads: usize,
+) -> Figure {
     use Family::*;
     use InterpKind::*;
     use Precision::*;
     use SolverKind::*;
-    // Panel 1: every run, coloured by family.
+    let front = |t: Test| -> &[(f64, f64)] {
+        fronts
+            .iter()
+            .find(|f| f.0 == t)
+            .map(|f| f.1.as_slice())
+            .unwrap_or(&[])
+    };
+    // Panel 1: every Sod run, coloured by family.
     let mut by_family = Vec::new();
     for f in [Sph, Cw03, Gsph1, Gsph2] {
         let pts: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| r.variant.spec.family == f)
+            .filter(|r| r.test == Test::Sod && r.variant.spec.family == f)
             .filter_map(Row::point)
             .collect();
         if !pts.is_empty() {
@@ -414,10 +527,7 @@ fn figure(rows: &[Row], front: &[(f64, f64)], threads: usize) -> Figure {
         v(Gsph1, Exact, Linear, F64),
         v(Gsph2, Exact, Linear, F64),
     ];
-    let solvers: Vec<Variant> = SOLVERS
-        .iter()
-        .map(|&s| v(Gsph2, s, Linear, F64))
-        .collect();
+    let solvers: Vec<Variant> = SOLVERS.iter().map(|&s| v(Gsph2, s, Linear, F64)).collect();
     let interp = [
         v(Gsph2, Exact, Linear, F64),
         v(Gsph2, Exact, Cubic, F64),
@@ -426,51 +536,114 @@ fn figure(rows: &[Row], front: &[(f64, f64)], threads: usize) -> Figure {
         v(Gsph2, Exact, Cubic, F32),
         v(Gsph1, Exact, Linear, F32),
     ];
+    let sod_front = front(Test::Sod);
+    let mut cells = vec![
+        chart(
+            "Sod: all runs, by family",
+            WALL,
+            SOD_ERR,
+            by_family,
+            Some(sod_front),
+        ),
+        chart(
+            "Sod: families (exact solver, linear, f64)",
+            WALL,
+            SOD_ERR,
+            variant_series(rows, Test::Sod, &families, false),
+            Some(sod_front),
+        ),
+        chart(
+            "Sod: Riemann solvers (gsph2, linear, f64)",
+            WALL,
+            SOD_ERR,
+            variant_series(rows, Test::Sod, &solvers, false),
+            Some(sod_front),
+        ),
+        chart(
+            "Sod: interpolant, order and precision",
+            WALL,
+            SOD_ERR,
+            variant_series(rows, Test::Sod, &interp, false),
+            Some(sod_front),
+        ),
+        chart(
+            "Sod: error vs N, families",
+            "N (particles)",
+            SOD_ERR,
+            variant_series(rows, Test::Sod, &families, true),
+            None,
+        ),
+        chart(
+            "Sod: error vs N, solvers, interpolants, precision",
+            "N (particles)",
+            SOD_ERR,
+            variant_series(
+                rows,
+                Test::Sod,
+                &[solvers.clone(), interp[1..].to_vec()].concat(),
+                true,
+            ),
+            None,
+        ),
+    ];
+    let mut nrows = 2;
+    if rows.iter().any(|r| r.test == Test::Damping) {
+        nrows = 3;
+        cells.push(chart(
+            "Fig. 2 damping: error vs wall time",
+            WALL,
+            DAMP_ERR,
+            variant_series(rows, Test::Damping, damping_vars, false),
+            Some(front(Test::Damping)),
+        ));
+        cells.push(chart(
+            "Fig. 2 damping: error vs N",
+            "N (particles)",
+            DAMP_ERR,
+            variant_series(rows, Test::Damping, damping_vars, true),
+            None,
+        ));
+        // The amplitude ratio over time at the largest resolution of every variant.
+        let mut series = Vec::new();
+        for (k, var) in damping_vars.iter().enumerate() {
+            let best = rows
+                .iter()
+                .filter(|r| r.test == Test::Damping && r.variant == *var && r.result.is_ok())
+                .max_by_key(|r| r.n_requested);
+            if let Some(r) = best
+                && let Ok(o) = &r.result
+                && let Some((_, pts)) = &o.ratio
+            {
+                series.push(Series {
+                    label: format!("{} (N = {})", var.label(), o.n),
+                    points: pts.clone(),
+                    style: Style::Line,
+                    colour: k,
+                });
+            }
+        }
+        let (x_range, y_range) = ranges(&series, false);
+        cells.push(Cell::Chart(Panel {
+            title: "Fig. 2 damping: A(t)/A(0), largest N".into(),
+            x_label: "t / t_sc".into(),
+            y_label: "A(t)/A(0)".into(),
+            log_x: false,
+            log_y: false,
+            x_range: x_range.map(|_| (0.0, DAMPING_T_END)),
+            y_range,
+            series,
+            legend: true,
+        }));
+    }
     Figure {
         title: format!(
-            "Speed vs accuracy: 1-D Sod tube, L1(ρ) at t = 0.2 ({threads} thread{})",
+            "Speed vs accuracy: 1-D Sod tube and the Fig. 2 damping test ({threads} thread{})",
             if threads == 1 { "" } else { "s" }
         ),
-        rows: 2,
+        rows: nrows,
         cols: 3,
         cell_px: (760, 600),
-        cells: vec![
-            chart("all runs, by family", false, by_family, Some(front)),
-            chart(
-                "families (exact solver, linear, f64)",
-                false,
-                variant_series(rows, &families, false),
-                Some(front),
-            ),
-            chart(
-                "Riemann solvers (gsph2, linear, f64)",
-                false,
-                variant_series(rows, &solvers, false),
-                Some(front),
-            ),
-            chart(
-                "interpolant, order and precision",
-                false,
-                variant_series(rows, &interp, false),
-                Some(front),
-            ),
-            chart(
-                "error vs N: families",
-                true,
-                variant_series(rows, &families, true),
-                None,
-            ),
-            chart(
-                "error vs N: solvers, interpolants, precision",
-                true,
-                variant_series(
-                    rows,
-                    &[solvers.clone(), interp[1..].to_vec()].concat(),
-                    true,
-                ),
-                None,
-            ),
-        ],
+        cells,
     }
 }
 
@@ -481,6 +654,8 @@ struct Opts {
     out: PathBuf,
     quick: bool,
     max_n: usize,
+    max_nx: usize,
+    damping: bool,
     threads: usize,
 }
 
@@ -488,33 +663,30 @@ fn parse() -> Result<Option<Opts>, String> {
     let mut out = PathBuf::from("out/speed-accuracy");
     let mut quick = false;
     let mut max_n = None;
+    let mut max_nx = None;
+    let mut damping = true;
     let mut threads = 1usize;
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value"));
+        let mut number = |name: &str, min: usize| -> Result<usize, String> {
+            let s = value(name)?;
+            let n: usize = s
+                .parse()
+                .map_err(|e| format!("bad value '{s}' for {name}: {e}"))?;
+            if n < min {
+                return Err(format!("{name} {n}: must be at least {min}"));
+            }
+            Ok(n)
+        };
         match a.as_str() {
             "--help" | "-h" => return Ok(None),
             "--quick" => quick = true,
+            "--no-damping" => damping = false,
             "--out" => out = PathBuf::from(value("--out")?),
-            "--max-n" => {
-                let s = value("--max-n")?;
-                let n: usize = s
-                    .parse()
-                    .map_err(|e| format!("bad value '{s}' for --max-n: {e}"))?;
-                if n < 100 {
-                    return Err(format!("--max-n {n}: must be at least 100"));
-                }
-                max_n = Some(n);
-            }
-            "--threads" => {
-                let s = value("--threads")?;
-                threads = s
-                    .parse()
-                    .map_err(|e| format!("bad value '{s}' for --threads: {e}"))?;
-                if threads == 0 {
-                    return Err("--threads 0: need at least one thread".into());
-                }
-            }
+            "--max-n" => max_n = Some(number("--max-n", 100)?),
+            "--max-nx" => max_nx = Some(number("--max-nx", 16)?),
+            "--threads" => threads = number("--threads", 1)?,
             other => return Err(format!("unknown argument '{other}' (see --help)")),
         }
     }
@@ -522,6 +694,8 @@ fn parse() -> Result<Option<Opts>, String> {
         out,
         quick,
         max_n: max_n.unwrap_or(if quick { 800 } else { 1600 }),
+        max_nx: max_nx.unwrap_or(if quick { 32 } else { 64 }),
+        damping,
         threads,
     }))
 }
@@ -546,104 +720,151 @@ fn real_main() -> Result<(), String> {
         .num_threads(opts.threads)
         .build()
         .map_err(|e| e.to_string())?;
-    let mut ladder = vec![];
+    let mut sod_ladder = vec![];
     let mut n = 100;
     while n <= opts.max_n {
-        ladder.push(n);
+        sod_ladder.push(n);
         n *= 2;
     }
+    let damping_ladder: Vec<usize> = if opts.damping {
+        [16, 24, 32, 48, 64, 96, 128]
+            .into_iter()
+            .filter(|&nx| nx <= opts.max_nx)
+            .collect()
+    } else {
+        vec![]
+    };
     let vars = variants(opts.quick);
-    let total = vars.len() * ladder.len();
+    // The damping test: the four families (quick), or the quick set of 10 variants (full).
+    let damping_vars: Vec<Variant> = if opts.quick {
+        variants(true)[..4].to_vec()
+    } else {
+        variants(true)
+    };
+    let mut plan: Vec<(Test, Variant, usize)> = Vec::new();
+    // Resolution-major order: a partial run still covers every variant.
+    for &n in &sod_ladder {
+        plan.extend(vars.iter().map(|v| (Test::Sod, *v, n)));
+    }
+    for &nx in &damping_ladder {
+        plan.extend(damping_vars.iter().map(|v| (Test::Damping, *v, nx)));
+    }
+    let total = plan.len();
     eprintln!(
-        "speed-accuracy: {} variants x {} resolutions ({:?}) = {total} Sod runs on {} thread(s)",
+        "speed-accuracy: Sod {} variants x N {:?}, damping {} variants x nx {:?}: {total} runs on {} thread(s)",
         vars.len(),
-        ladder.len(),
-        ladder,
+        sod_ladder,
+        damping_vars.len(),
+        damping_ladder,
         opts.threads
     );
     let started = Instant::now();
     let mut rows = Vec::with_capacity(total);
-    // Resolution-major order: a partial run still covers every variant.
-    for &n in &ladder {
-        for var in &vars {
-            let result = run_sod(var, n, &pool);
-            match &result {
-                Ok(o) => eprintln!(
-                    "  [{:>3}/{total}] {:<28} N = {:>5}: L1(ρ) {:.3e}, {:>5} steps, {:.3} s",
-                    rows.len() + 1,
-                    var.label(),
-                    o.n,
-                    o.l1[0],
-                    o.steps,
-                    o.wall
-                ),
-                Err(e) => eprintln!(
-                    "  [{:>3}/{total}] {:<28} N = {n:>5}: FAILED: {e}",
-                    rows.len() + 1,
-                    var.label()
-                ),
-            }
-            rows.push(Row {
-                variant: *var,
-                n_requested: n,
-                result,
-                pareto: false,
-            });
+    for (k, (test, var, n)) in plan.into_iter().enumerate() {
+        let result = match test {
+            Test::Sod => run_sod(&var, n, &pool),
+            Test::Damping => run_damping(&var, n, &pool),
+        };
+        match &result {
+            Ok(o) => eprintln!(
+                "  [{:>3}/{total}] {:<7} {:<28} N = {:>5}: error {:.3e}, {:>5} steps, {:.3} s",
+                k + 1,
+                test.as_str(),
+                var.label(),
+                o.n,
+                o.error,
+                o.steps,
+                o.wall
+            ),
+            Err(e) => eprintln!(
+                "  [{:>3}/{total}] {:<7} {:<28} n = {n:>5}: FAILED: {e}",
+                k + 1,
+                test.as_str(),
+                var.label()
+            ),
         }
+        rows.push(Row {
+            test,
+            variant: var,
+            n_requested: n,
+            result,
+            pareto: false,
+        });
     }
-    let points: Vec<(f64, f64)> = rows.iter().filter_map(Row::point).collect();
-    let front = pareto_front(&points);
-    for r in &mut rows {
-        if let Some(p) = r.point() {
-            r.pareto = front.iter().any(|f| f.0 == p.0 && f.1 == p.1);
+    let mut fronts = Vec::new();
+    for test in [Test::Sod, Test::Damping] {
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.test == test)
+            .filter_map(Row::point)
+            .collect();
+        let front = pareto_front(&points);
+        for r in rows.iter_mut().filter(|r| r.test == test) {
+            if let Some(p) = r.point() {
+                r.pareto = front.iter().any(|f| f.0 == p.0 && f.1 == p.1);
+            }
         }
+        fronts.push((test, front));
     }
     let csv = opts.out.join("speed_accuracy.csv");
     write_csv(&csv, &rows).map_err(|e| format!("{}: {e}", csv.display()))?;
     let png = opts.out.join("speed_accuracy.png");
-    render(&figure(&rows, &front, opts.threads), &png).map_err(|e| e.to_string())?;
+    render(&figure(&rows, &fronts, &damping_vars, opts.threads), &png)
+        .map_err(|e| e.to_string())?;
 
-    // Summary: the largest N of every variant, and the front.
+    // Summary: the largest resolution of every variant, and the fronts.
     println!(
-        "Sod tube, t = {T_END}: {} runs ({} failed) in {:.1} s on {} thread(s)",
+        "{} runs ({} failed) in {:.1} s on {} thread(s)",
         rows.len(),
         rows.iter().filter(|r| r.result.is_err()).count(),
         started.elapsed().as_secs_f64(),
         opts.threads
     );
-    println!(
-        "{:<28} {:>6} {:>11} {:>9} {:>12}  (largest N of each variant)",
-        "variant", "N", "L1(rho)", "wall s", "us/part-step"
-    );
-    for var in &vars {
-        if let Some(r) = rows
-            .iter()
-            .filter(|r| r.variant == *var && r.result.is_ok())
-            .max_by_key(|r| r.n_requested)
-        {
-            let o = r.result.as_ref().unwrap();
+    for (test, list) in [(Test::Sod, &vars), (Test::Damping, &damping_vars)] {
+        if !rows.iter().any(|r| r.test == test) {
+            continue;
+        }
+        println!(
+            "{:<8} {:<28} {:>6} {:>11} {:>9} {:>12}  (largest resolution of each variant)",
+            test.as_str(),
+            "variant",
+            "N",
+            "error",
+            "wall s",
+            "us/part-step"
+        );
+        for var in list.iter() {
+            if let Some(r) = rows
+                .iter()
+                .filter(|r| r.test == test && r.variant == *var && r.result.is_ok())
+                .max_by_key(|r| r.n_requested)
+            {
+                let o = r.result.as_ref().unwrap();
+                println!(
+                    "{:<8} {:<28} {:>6} {:>11.4e} {:>9.3} {:>12.3}",
+                    "",
+                    var.label(),
+                    o.n,
+                    o.error,
+                    o.wall,
+                    1e6 * o.wall / (o.n as f64 * o.steps as f64)
+                );
+            }
+        }
+        println!("Pareto front of {} (wall s, error, run):", test.as_str());
+        for r in rows.iter().filter(|r| r.test == test && r.pareto) {
+            let (w, e) = r.point().unwrap();
             println!(
-                "{:<28} {:>6} {:>11.4e} {:>9.3} {:>12.3}",
-                var.label(),
-                o.n,
-                o.l1[0],
-                o.wall,
-                1e6 * o.wall / (o.n as f64 * o.steps as f64)
+                "  {w:>9.4} {e:.4e}  {} N = {}",
+                r.variant.label(),
+                r.result.as_ref().unwrap().n
             );
         }
     }
-    println!("Pareto front (wall s, L1(rho), run):");
-    for r in rows.iter().filter(|r| r.pareto) {
-        let (w, e) = r.point().unwrap();
-        println!(
-            "  {w:>9.4} {e:.4e}  {} N = {}",
-            r.variant.label(),
-            r.result.as_ref().unwrap().n
-        );
-    }
     for r in rows.iter().filter(|r| r.result.is_err()) {
         println!(
-            "failed: {} N = {}: {}",
+            "failed: {} {} n = {}: {}",
+            r.test.as_str(),
             r.variant.label(),
             r.n_requested,
             r.result.as_ref().unwrap_err()
