@@ -28,3 +28,8 @@ pub use integrate::{Integrator, RunConfig, Simulation, StepInfo};
 pub use particles::Particles;
 pub use real::Real;
 pub use scheme::{Derivatives, ForceScheme, Gsph, Order, StandardSph};
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
