@@ -259,8 +259,9 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
         if df > T::zero() {
             let newton = h - f / df;
             if (newton - h).abs() <= tol * h && newton <= h_cap {
-                let (rho, drho) = density_sum(kernel, nb, x, m, i, newton);
-                return Ok((newton, rho, drho, false));
+                // ρ at the converged h to first order in the last update (the neglected term is
+                // O(tol²) relative): saves a pass over the neighbours.
+                return Ok((newton, rho + drho * (newton - h), drho, false));
             }
         }
         // Safeguarded step: Newton within a factor 1.5 and inside the bracket, else bisection

@@ -169,7 +169,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             &self.particles.h,
             self.scheme.force_reach(),
             Reach::Symmetric,
-        )
+        )?;
+        self.nb_force.compute_reverse();
+        Ok(())
     }
 
     fn forces(&mut self, dt: T) -> Result<()> {

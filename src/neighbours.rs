@@ -14,7 +14,10 @@
 //!   so both members of a pair see each other).
 //!
 //! The lists are flat (CSR: `offsets`, `entries`), reused between builds, built in parallel and
-//! in an order that does not depend on the number of threads.
+//! in an order that does not depend on the number of threads; each particle's entries are sorted
+//! (real neighbours first, by index). For symmetric lists, [`Neighbours::reverse`] gives for each
+//! real-neighbour entry i → j the position of j → i, so that a pair loop can compute each pair
+//! once.
 
 use nalgebra::SVector;
 use rayon::prelude::*;
@@ -99,7 +102,13 @@ pub struct Neighbours<T: Real, const D: usize> {
     dims: [usize; D],
     origin: SVector<T, D>,
     inv_cell: T,
+    reverse: Vec<u32>,
+    generation: u64,
+    reverse_generation: u64,
 }
+
+/// Marks an entry without a reverse (a ghost image, or a pair not listed from the other side).
+pub const NO_REVERSE: u32 = u32::MAX;
 
 impl<T: Real, const D: usize> Default for Neighbours<T, D> {
     fn default() -> Self {
@@ -122,6 +131,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             dims: [0; D],
             origin: SVector::zeros(),
             inv_cell: T::one(),
+            reverse: Vec::new(),
+            generation: 1,
+            reverse_generation: 0,
         }
     }
 }
@@ -178,6 +190,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         reach: Reach,
     ) -> Result<()> {
         let n = x.len();
+        self.generation += 1;
         let h_max = h.iter().copied().fold(T::zero(), |a, b| a.max(b));
         let radius = kappa * h_max;
         domain.check_support(radius)?;
@@ -296,6 +309,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 for i in start..end {
                     let before = buf.len();
                     grid.query(i, &x[i], h[i], kappa, reach, buf);
+                    // Sorted entries: the real (image 0) neighbours come first, by index.
+                    buf[before..].sort_unstable();
                     counts.push((buf.len() - before) as u32);
                 }
             });
@@ -314,6 +329,91 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             self.entries.extend_from_slice(buf);
         }
         Ok(())
+    }
+
+    /// Offset of particle i's first entry in the flat entry array (entry k of `of(i)` is flat
+    /// entry `offset(i) + k`).
+    #[inline(always)]
+    pub fn offset(&self, i: usize) -> usize {
+        self.offsets[i]
+    }
+
+    /// Computes, for every flat entry i → (j, image 0), the flat index of the entry j → (i, 0)
+    /// ([`NO_REVERSE`] for image entries or when j does not list i). Call after a symmetric
+    /// build; O(total · log k) by binary search in the sorted lists.
+    pub fn compute_reverse(&mut self) {
+        self.reverse_generation = self.generation;
+        let total = self.entries.len();
+        self.reverse.resize(total, NO_REVERSE);
+        let (offsets, entries) = (&self.offsets, &self.entries);
+        let n = offsets.len() - 1;
+        // Split the reverse array by particle for a parallel fill.
+        let mut slices: Vec<&mut [u32]> = Vec::with_capacity(n);
+        let mut rest: &mut [u32] = &mut self.reverse;
+        for i in 0..n {
+            let (a, b) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
+            slices.push(a);
+            rest = b;
+        }
+        slices.into_par_iter().enumerate().for_each(|(i, rev)| {
+            let list = &entries[offsets[i]..offsets[i + 1]];
+            for (k, &e) in list.iter().enumerate() {
+                let (j, img) = unpack(e);
+                rev[k] = NO_REVERSE;
+                if img != 0 {
+                    // Real neighbours come first in sorted lists.
+                    break;
+                }
+                let other = &entries[offsets[j]..offsets[j + 1]];
+                if let Ok(pos) = other.binary_search(&pack(i, 0)) {
+                    rev[k] = (offsets[j] + pos) as u32;
+                }
+            }
+        });
+    }
+
+    /// The reverse entries, or an empty slice when [`Neighbours::compute_reverse`] was not
+    /// called since the last build.
+    #[inline(always)]
+    pub fn reverse(&self) -> &[u32] {
+        if self.reverse_generation == self.generation {
+            &self.reverse
+        } else {
+            &[]
+        }
+    }
+
+    /// Runs `f(i, slots)` for every particle in parallel, `slots` being particle i's part of a
+    /// per-entry buffer `buf` (one value per flat entry).
+    pub fn try_for_each_entries<V, E, F>(&self, buf: &mut Vec<V>, fill: V, f: F) -> Result<(), E>
+    where
+        V: Copy + Send + Sync,
+        E: Send,
+        F: Fn(usize, &mut [V]) -> Result<(), E> + Sync + Send,
+    {
+        const CHUNK: usize = 256;
+        buf.clear();
+        buf.resize(self.entries.len(), fill);
+        let n = self.len();
+        let offsets = &self.offsets;
+        let mut parts: Vec<(usize, &mut [V])> = Vec::with_capacity(n.div_ceil(CHUNK));
+        let mut rest: &mut [V] = buf;
+        let mut start = 0;
+        while start < n {
+            let end = (start + CHUNK).min(n);
+            let (a, b) = rest.split_at_mut(offsets[end] - offsets[start]);
+            parts.push((start, a));
+            rest = b;
+            start = end;
+        }
+        parts.into_par_iter().try_for_each(|(start, part)| {
+            let end = (start + CHUNK).min(n);
+            let base = offsets[start];
+            for i in start..end {
+                f(i, &mut part[offsets[i] - base..offsets[i + 1] - base])?;
+            }
+            Ok(())
+        })
     }
 
     /// A permutation of the real particles that sorts them by grid cell (for cache locality);

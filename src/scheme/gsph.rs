@@ -124,6 +124,9 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
 #[derive(Clone, Debug, Default)]
 pub struct GsphWorkspace<T: Real, const D: usize> {
     pub gradients: Gradients<T, D>,
+    /// Per-entry pair results (P* B, P* B u*) of the force loop, so that a pair listed from
+    /// both sides is solved once.
+    pub pairs: Vec<(T, T)>,
 }
 
 /// A reconstructed pair state: slope-limited and traced value, or the particle value when that
@@ -238,109 +241,139 @@ where
         let scale = T::c(self.kernel_scale);
         let second = self.order == Order::Second;
         let slopes = I::NEEDS_SLOPES;
-        let g = &ws.gradients;
+        let GsphWorkspace { gradients: g, pairs } = ws;
+        let g = &*g;
         let shock = self.i02_constraints.map(T::c);
         let (kernel, interp, solver, limiter) =
             (&self.kernel, &self.interpolant, &self.solver, &self.limiter);
+        let rev = nb.reverse();
+        // A pair listed from both sides (a real neighbour with a reverse entry) is solved by
+        // its lower-index member; the other side reads the result.
+        let owned = |i: usize, j: usize, img: usize, flat: usize| {
+            img != 0 || rev.is_empty() || rev[flat] == crate::neighbours::NO_REVERSE || j > i
+        };
+
+        // The pair term of (i, entry): (P* B, P* B u*) with B = V²(h_i) W'(σh_i) + V²(h_j) W'(σh_j),
+        // or None when the kernels vanish.
+        let pair = |i: usize, entry: u32| -> Result<Option<(T, T)>> {
+            let (j, img) = unpack(entry);
+            let im = &images[img];
+            let xij = x[i] - im.point(&x[j]);
+            let r = xij.norm();
+            if r <= T::zero() {
+                return Ok(None);
+            }
+            let dwi = kernel.dw_dr::<D>(r, h[i] * scale);
+            let dwj = kernel.dw_dr::<D>(r, h[j] * scale);
+            if dwi == T::zero() && dwj == T::zero() {
+                return Ok(None);
+            }
+            let e = xij / r;
+            let (vol_i, vol_j) = (T::one() / rho[i], T::one() / rho[j]);
+            let (grho_i, grho_j) = if slopes || second {
+                (g.rho[i].dot(&e), im.vector(&g.rho[j]).dot(&e))
+            } else {
+                (T::zero(), T::zero())
+            };
+            let line = PairLine {
+                v_i: vol_i,
+                v_j: vol_j,
+                dv_i: -grho_i * vol_i * vol_i,
+                dv_j: -grho_j * vol_j * vol_j,
+                r,
+            };
+            let vols = interp.volumes(&line, h[i], h[j]);
+            let u_r = v[i].dot(&e);
+            let u_l = im.vector(&v[j]).dot(&e);
+            let (mut left, mut right) = (
+                State { rho: rho[j], p: p[j], u: u_l },
+                State { rho: rho[i], p: p[i], u: u_r },
+            );
+            let first_only = match shock {
+                Some(f) => u_l - u_r > f * c[i].min(c[j]),
+                None => false,
+            };
+            if second && !first_only {
+                let tau_i = (c[i] * dt).min(r);
+                let tau_j = (c[j] * dt).min(r);
+                let off_r = vols.s_star - half * r + half * tau_i;
+                let off_l = vols.s_star + half * r - half * tau_j;
+                let lim = |dq: T, gi: T, gj: T| {
+                    (limiter.limit(dq, gi * r) / r, limiter.limit(dq, gj * r) / r)
+                };
+                let (si, sj) = lim(rho[i] - rho[j], grho_i, grho_j);
+                right.rho = traced(rho[i], si, off_r, true);
+                left.rho = traced(rho[j], sj, off_l, true);
+                let (gpi, gpj) = (g.p[i].dot(&e), im.vector(&g.p[j]).dot(&e));
+                let (si, sj) = lim(p[i] - p[j], gpi, gpj);
+                right.p = traced(p[i], si, off_r, true);
+                left.p = traced(p[j], sj, off_l, true);
+                let gui = e.dot(&(g.v[i] * e));
+                let guj = e.dot(&(im.tensor(&g.v[j]) * e));
+                let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
+                if shock.is_some() && si * sj < T::zero() {
+                    si = T::zero();
+                    sj = T::zero();
+                }
+                right.u = traced(u_r, si, off_r, false);
+                left.u = traced(u_l, sj, off_l, false);
+            }
+            let star = solver
+                .solve(&left, &right, gamma)
+                .map_err(|failure| Error::Riemann {
+                    i,
+                    j,
+                    failure,
+                    when: None,
+                })?;
+            let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
+            Ok(Some((f, f * star.u)))
+        };
+
+        // Pass 1: the pairs each particle owns.
+        let zero = (T::zero(), T::zero());
+        nb.try_for_each_entries(pairs, zero, |i, slots| -> Result<()> {
+            let base = nb.offset(i);
+            for (k, &entry) in nb.of(i).iter().enumerate() {
+                let (j, img) = unpack(entry);
+                if owned(i, j, img, base + k) {
+                    slots[k] = pair(i, entry)?.unwrap_or(zero);
+                }
+            }
+            Ok(())
+        })?;
+        // Pass 2: sum every entry, owned or read from the reverse entry (P* B is symmetric,
+        // u* changes sign with e).
+        let pairs = &*pairs;
         out.a
             .par_iter_mut()
             .zip(out.du.par_iter_mut())
             .enumerate()
-            .try_for_each(|(i, (ai, dui))| -> Result<()> {
-                let vol_i = T::one() / rho[i];
-                let (hi, hsi) = (h[i], h[i] * scale);
+            .for_each(|(i, (ai, dui))| {
+                let base = nb.offset(i);
                 let mut acc = SVector::<T, D>::zeros();
                 let mut work = T::zero();
-                for &entry in nb.of(i) {
+                for (k, &entry) in nb.of(i).iter().enumerate() {
                     let (j, img) = unpack(entry);
-                    let im = &images[img];
-                    let xij = x[i] - im.point(&x[j]);
-                    let r = xij.norm();
-                    if r <= T::zero() {
-                        continue;
-                    }
-                    let dwi = kernel.dw_dr::<D>(r, hsi);
-                    let dwj = kernel.dw_dr::<D>(r, h[j] * scale);
-                    if dwi == T::zero() && dwj == T::zero() {
-                        continue;
-                    }
-                    let e = xij / r;
-                    let vol_j = T::one() / rho[j];
-                    let (grho_i, grho_j) = if slopes || second {
-                        (g.rho[i].dot(&e), im.vector(&g.rho[j]).dot(&e))
+                    let flat = base + k;
+                    let (f, fu) = if owned(i, j, img, flat) {
+                        pairs[flat]
                     } else {
-                        (T::zero(), T::zero())
+                        let (f, fu) = pairs[rev[flat] as usize];
+                        (f, -fu)
                     };
-                    let line = PairLine {
-                        v_i: vol_i,
-                        v_j: vol_j,
-                        dv_i: -grho_i * vol_i * vol_i,
-                        dv_j: -grho_j * vol_j * vol_j,
-                        r,
-                    };
-                    let vols = interp.volumes(&line, hi, h[j]);
-                    let vj = im.vector(&v[j]);
-                    let u_r = v[i].dot(&e);
-                    let u_l = vj.dot(&e);
-                    let (mut left, mut right) = (
-                        State {
-                            rho: rho[j],
-                            p: p[j],
-                            u: u_l,
-                        },
-                        State {
-                            rho: rho[i],
-                            p: p[i],
-                            u: u_r,
-                        },
-                    );
-                    let first_only = match shock {
-                        Some(f) => u_l - u_r > f * c[i].min(c[j]),
-                        None => false,
-                    };
-                    if second && !first_only {
-                        let tau_i = (c[i] * dt).min(r);
-                        let tau_j = (c[j] * dt).min(r);
-                        let off_r = vols.s_star - half * r + half * tau_i;
-                        let off_l = vols.s_star + half * r - half * tau_j;
-                        let lim = |dq: T, gi: T, gj: T| {
-                            (limiter.limit(dq, gi * r) / r, limiter.limit(dq, gj * r) / r)
-                        };
-                        let (si, sj) = lim(rho[i] - rho[j], grho_i, grho_j);
-                        right.rho = traced(rho[i], si, off_r, true);
-                        left.rho = traced(rho[j], sj, off_l, true);
-                        let (gpi, gpj) = (g.p[i].dot(&e), im.vector(&g.p[j]).dot(&e));
-                        let (si, sj) = lim(p[i] - p[j], gpi, gpj);
-                        right.p = traced(p[i], si, off_r, true);
-                        left.p = traced(p[j], sj, off_l, true);
-                        let gui = e.dot(&(g.v[i] * e));
-                        let guj = e.dot(&(im.tensor(&g.v[j]) * e));
-                        let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
-                        if shock.is_some() && si * sj < T::zero() {
-                            si = T::zero();
-                            sj = T::zero();
-                        }
-                        right.u = traced(u_r, si, off_r, false);
-                        left.u = traced(u_l, sj, off_l, false);
+                    if f == T::zero() {
+                        continue;
                     }
-                    let star =
-                        solver
-                            .solve(&left, &right, gamma)
-                            .map_err(|failure| Error::Riemann {
-                                i,
-                                j,
-                                failure,
-                                when: None,
-                            })?;
-                    let b = vols.v2_i * dwi + vols.v2_j * dwj;
-                    let f = m[j] * star.p * b;
-                    acc -= e * f;
-                    work -= f * star.u;
+                    let xij = x[i] - images[img].point(&x[j]);
+                    let r = xij.norm();
+                    acc -= xij * (m[j] * f / r);
+                    work -= m[j] * fu;
                 }
                 *ai = acc;
                 let v_half = v[i] + acc * (half * dt);
                 *dui = work - acc.dot(&v_half);
-                Ok(())
-            })
+            });
+        Ok(())
     }
 }
