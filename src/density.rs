@@ -197,7 +197,8 @@ pub fn update_thermo<T: Real, const D: usize>(
     Ok(())
 }
 
-/// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included).
+/// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included): one shape-function call per
+/// neighbour, W = σ f(q)/h^D, ∂W/∂h = −σ (D f + q f')/h^{D+1}.
 #[inline]
 fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     kernel: &K,
@@ -207,16 +208,25 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     i: usize,
     h: T,
 ) -> (T, T) {
-    let mut rho = m[i] * kernel.w::<D>(T::zero(), h);
-    let mut drho = m[i] * kernel.dw_dh::<D>(T::zero(), h);
+    let inv_h = T::one() / h;
+    let dim = T::c(D as f64);
+    let (f0, _) = kernel.f_df(T::zero(), D);
+    let mut sf = m[i] * f0;
+    let mut sdf = m[i] * dim * f0;
     let images = nb.images();
+    let support = kernel.support();
     for &e in nb.of(i) {
         let (j, img) = unpack(e);
-        let r = (x[i] - images[img].point(&x[j])).norm();
-        rho += m[j] * kernel.w::<D>(r, h);
-        drho += m[j] * kernel.dw_dh::<D>(r, h);
+        let q = (x[i] - images[img].point(&x[j])).norm() * inv_h;
+        if q >= support {
+            continue;
+        }
+        let (f, df) = kernel.f_df(q, D);
+        sf += m[j] * f;
+        sdf += m[j] * (dim * f + q * df);
     }
-    (rho, drho)
+    let norm = kernel.sigma(D) * inv_h.powi(D as i32);
+    (norm * sf, -norm * inv_h * sdf)
 }
 
 /// Safeguarded Newton iteration for h_i. Returns (h, ρ, ∂ρ/∂h, clamped): `clamped` when the solution

@@ -14,8 +14,8 @@
 //!   so both members of a pair see each other).
 //!
 //! The lists are flat (CSR: `offsets`, `entries`), reused between builds, built in parallel and
-//! in an order that does not depend on the number of threads; each particle's entries are sorted
-//! (real neighbours first, by index). For symmetric lists, [`Neighbours::reverse`] gives for each
+//! in an order that does not depend on the number of threads; in symmetric lists each particle's
+//! entries are sorted (real neighbours first, by index). For symmetric lists, [`Neighbours::reverse`] gives for each
 //! real-neighbour entry i → j the position of j → i, so that a pair loop can compute each pair
 //! once.
 
@@ -309,8 +309,11 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 for i in start..end {
                     let before = buf.len();
                     grid.query(i, &x[i], h[i], kappa, reach, buf);
-                    // Sorted entries: the real (image 0) neighbours come first, by index.
-                    buf[before..].sort_unstable();
+                    // Symmetric lists are sorted (real neighbours first, by index) for
+                    // `compute_reverse`.
+                    if reach == Reach::Symmetric {
+                        buf[before..].sort_unstable();
+                    }
                     counts.push((buf.len() - before) as u32);
                 }
             });
