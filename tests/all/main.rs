@@ -3,6 +3,7 @@
 mod common;
 mod custom_scheme;
 mod density;
+mod diagnostics;
 mod interpolant;
 mod kernel;
 mod limiter;
