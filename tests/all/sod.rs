@@ -122,3 +122,31 @@ fn sod_f32_matches_f64() {
         assert!(diff < 1e-3, "{name}: mean |rho_f32 - rho_f64| = {diff:e}");
     }
 }
+
+/// Every monotonicity constraint offered for second order (MC, van Leer, and the I02-style
+/// constraints on top of minmod) beats first-order GSPH (1.04e-2 at N = 300): L1(ρ) < 9e-3.
+#[test]
+fn second_order_variants_beat_first_order() {
+    use gsph::interpolant::Linear;
+    use gsph::kernel::Gaussian;
+    use gsph::limiter::{Mc, VanLeerLimiter};
+    use gsph::riemann::Exact;
+    use gsph::{Gsph, Order};
+    fn run<S: ForceScheme<f64, 1>>(s: S) -> f64 {
+        let tube = ShockTube::<f64, 1>::sod(300, 1.5).unwrap();
+        let mut sim = Simulation::new(s, tube.domain, tube.eos, tube.particles, RunConfig::default()).unwrap();
+        sim.run_until(0.2, |_| true).unwrap();
+        l1_errors(&tube.exact, &sim.particles, 0.2).rho
+    }
+    let base = Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
+    let mut i02 = base;
+    i02.i02_constraints = Some(0.5);
+    let results = [
+        ("mc", run(base.with_limiter(Mc))),
+        ("vanleer", run(base.with_limiter(VanLeerLimiter))),
+        ("i02-style", run(i02)),
+    ];
+    for (name, l1) in results {
+        assert!(l1 < 9e-3, "{name}: L1(rho) = {l1:.3e}");
+    }
+}
