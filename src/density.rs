@@ -116,6 +116,8 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
                 )?;
                 let (x, m) = (&particles.x, &particles.m);
                 let nbr = &*nb;
+                // A tolerance below the precision cannot be met: floor it at 64 ε of the type.
+                let tol = tol.max(64.0 * T::eps().to_f64());
                 let results: Vec<Result<(T, T, T, bool)>> = particles
                     .h
                     .par_iter()

@@ -27,7 +27,8 @@ use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 pub enum Family {
     /// Standard SPH (M4 kernel, grad-h terms, Monaghan viscosity, KDK leapfrog).
     Sph,
-    /// Simplest GSPH of Cha & Whitworth (2003) (Gaussian, η = 1.5).
+    /// Simplest GSPH of Cha & Whitworth (2003): standard SPH's momentum equation and kernel (M4,
+    /// standard SPH's η) with P* from the Riemann solver in place of pressures and viscosity.
     Cw03,
     /// I02 GSPH, first order (Gaussian, η = 1.5).
     Gsph1,
@@ -165,11 +166,12 @@ impl Family {
     /// The default η (h = η (m/ρ)^{1/D}) of the family's kernel in `dim` dimensions. Standard
     /// SPH uses M4 with η = 1.2 in 2-D and 3-D, and η = 2 in 1-D, where the M4 lattice sum is
     /// exact: at η = 1.2 a 1-D lattice has a density bias of 1.8e-3 (the E0 error), which floors
-    /// the Sod L1 error near 1.4e-3. The Gaussian families use η = 1.5 (h = 1.5 Δx).
+    /// the Sod L1 error near 1.4e-3. CW03 shares standard SPH's kernel and η (its momentum
+    /// equation is standard SPH's). The Gaussian families use η = 1.5 (h = 1.5 Δx).
     pub fn eta(&self, dim: usize) -> f64 {
         match (self, dim) {
-            (Family::Sph, 1) => 2.0,
-            (Family::Sph, _) => 1.2,
+            (Family::Sph | Family::Cw03, 1) => 2.0,
+            (Family::Sph | Family::Cw03, _) => 1.2,
             _ => 1.5,
         }
     }
@@ -225,7 +227,7 @@ impl SchemeSpec {
         match self.family {
             Family::Sph => visitor.visit(StandardSph::new(CubicSpline, eta), eta),
             Family::Cw03 => with_solver!(self.solver, |s| visitor
-                .visit(Gsph::cw03(Gaussian, s, eta), eta)),
+                .visit(Gsph::cw03(CubicSpline, s, eta), eta)),
             Family::Gsph1 | Family::Gsph2 => {
                 let order = if self.family == Family::Gsph1 {
                     Order::First

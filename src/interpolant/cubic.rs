@@ -40,7 +40,8 @@ use crate::Real;
 /// are passed in (and, with the safeguard, whose end slopes share a sign).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Cubic {
-    /// Use the linear interpolant when the slopes disagree in sign (`V'_i V'_j ≤ 0`).
+    /// Use the linear interpolant when the slopes disagree in sign (`V'_i V'_j ≤ 0`) or one of
+    /// them is round-off (|V'_k| Δs ≤ 10⁻⁶ (V_i + V_j)).
     pub fallback_to_linear: bool,
 }
 
@@ -91,7 +92,14 @@ impl<T: Real> DensityInterpolant<T> for Cubic {
         };
         // Secant slope (the linear interpolant's C; 0 for an unresolved pair).
         let g = (line.v_i - line.v_j) * inv;
-        let cubic = !unresolved && (!self.fallback_to_linear || line.dv_i * line.dv_j > T::zero());
+        // The safeguard compares signs of slopes that are significant: a slope whose change over
+        // the pair is below 1e-6 of V is round-off (e.g. on a uniform lattice, where it would let
+        // noise pick the interpolant); the same threshold in f32 and f64 keeps them consistent.
+        let noise = T::c(1e-6) * (line.v_i + line.v_j);
+        let significant = |dv: T| (dv * line.r).abs() > noise;
+        let agree =
+            line.dv_i * line.dv_j > T::zero() && significant(line.dv_i) && significant(line.dv_j);
+        let cubic = !unresolved && (!self.fallback_to_linear || agree);
         let sum = line.dv_i + line.dv_j;
         let diff = line.dv_i - line.dv_j;
         let zero = T::zero();

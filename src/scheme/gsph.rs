@@ -241,7 +241,17 @@ where
         let scale = T::c(self.kernel_scale);
         let second = self.order == Order::Second;
         let slopes = I::NEEDS_SLOPES;
-        let GsphWorkspace { gradients: g, pairs } = ws;
+        let GsphWorkspace {
+            gradients: g,
+            pairs,
+        } = ws;
+        if ForceScheme::<T, D>::needs_gradients(self) && g.rho.len() != particles.len() {
+            return Err(Error::InvalidParameter {
+                name: "workspace",
+                value: g.rho.len() as f64,
+                reason: "the force phase needs the gradient phase first",
+            });
+        }
         let g = &*g;
         let shock = self.i02_constraints.map(T::c);
         let (kernel, interp, solver, limiter) =
@@ -286,8 +296,16 @@ where
             let u_r = v[i].dot(&e);
             let u_l = im.vector(&v[j]).dot(&e);
             let (mut left, mut right) = (
-                State { rho: rho[j], p: p[j], u: u_l },
-                State { rho: rho[i], p: p[i], u: u_r },
+                State {
+                    rho: rho[j],
+                    p: p[j],
+                    u: u_l,
+                },
+                State {
+                    rho: rho[i],
+                    p: p[i],
+                    u: u_r,
+                },
             );
             let first_only = match shock {
                 Some(f) => u_l - u_r > f * c[i].min(c[j]),

@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density_dh};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::integrate::Integrator;
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, unpack};
@@ -213,6 +213,15 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
             None
         };
         let kernel = &self.kernel;
+        if ws.inv_omega.len() != particles.len()
+            || (balsara.is_some() && ws.balsara.len() != particles.len())
+        {
+            return Err(Error::InvalidParameter {
+                name: "workspace",
+                value: ws.inv_omega.len() as f64,
+                reason: "the force phase needs the density (and, with Balsara, gradient) phase first",
+            });
+        }
         let inv_omega = &ws.inv_omega;
         let grad_h = self.grad_h;
         out.a

@@ -16,16 +16,32 @@ type V2 = SVector<f64, 2>;
 /// particles next to the step see |E0| above 2e-2, the failure of Eq. 9 the paper describes.
 #[test]
 fn consistency_error_on_lattice_and_at_a_density_step() {
-    let domain = Domain::<f64, 2>::uniform(V2::zeros(), V2::new(1.0, 1.0), Boundary::Periodic).unwrap();
+    let domain =
+        Domain::<f64, 2>::uniform(V2::zeros(), V2::new(1.0, 1.0), Boundary::Periodic).unwrap();
     let eos = IdealGas::new(1.4).unwrap();
     // Dense half x < 0.5 with spacing 1/64, light half with 1/32 (density ratio 4).
     let mut x = lattice(V2::zeros(), V2::new(0.5, 1.0), [32, 64]);
     x.extend(lattice(V2::new(0.5, 0.0), V2::new(1.0, 1.0), [16, 32]));
     let n = x.len();
     let m = 1.0 / (64.0 * 64.0);
-    let mut p = Particles::new(x, vec![V2::zeros(); n], vec![m; n], vec![1.0; n], vec![0.02; n]).unwrap();
+    let mut p = Particles::new(
+        x,
+        vec![V2::zeros(); n],
+        vec![m; n],
+        vec![1.0; n],
+        vec![0.02; n],
+    )
+    .unwrap();
     let mut nb = Neighbours::new();
-    compute_density(&CubicSpline, &eos, &domain, &mut p, &mut nb, HMode::adaptive::<f64>(1.2)).unwrap();
+    compute_density(
+        &CubicSpline,
+        &eos,
+        &domain,
+        &mut p,
+        &mut nb,
+        HMode::adaptive::<f64>(1.2),
+    )
+    .unwrap();
     let e0 = consistency_error(&CubicSpline, &p, &nb);
     let far = (0..n).filter(|&i| (p.x[i].x - 0.25).abs() < 0.1 || (p.x[i].x - 0.75).abs() < 0.1);
     let worst_far = far.map(|i| e0[i].abs()).fold(0.0, f64::max);
@@ -41,17 +57,29 @@ fn consistency_error_on_lattice_and_at_a_density_step() {
 /// Balsara's switch: ~0 in a pure shear flow (no compression), ~1 in a uniform compression.
 #[test]
 fn balsara_switch_separates_shear_from_compression() {
-    let domain = Domain::<f64, 2>::uniform(V2::zeros(), V2::new(1.0, 1.0), Boundary::Periodic).unwrap();
+    let domain =
+        Domain::<f64, 2>::uniform(V2::zeros(), V2::new(1.0, 1.0), Boundary::Periodic).unwrap();
     let eos = IdealGas::new(1.4).unwrap();
     let x = lattice(V2::zeros(), V2::new(1.0, 1.0), [32, 32]);
     let n = x.len();
     let mut scheme = StandardSph::new(CubicSpline, 1.2);
     scheme.viscosity.balsara = true;
     let run = |v: Vec<V2>| {
-        let mut p = Particles::new(x.clone(), v, vec![1.0 / n as f64; n], vec![1.0; n], vec![0.04; n]).unwrap();
+        let mut p = Particles::new(
+            x.clone(),
+            v,
+            vec![1.0 / n as f64; n],
+            vec![1.0; n],
+            vec![0.04; n],
+        )
+        .unwrap();
         let mut nb = Neighbours::new();
         let mut ws = Default::default();
-        let ctx = Ctx { domain: &domain, eos: &eos, dt: 0.0 };
+        let ctx = Ctx {
+            domain: &domain,
+            eos: &eos,
+            dt: 0.0,
+        };
         scheme.density(&ctx, &mut p, &mut nb, &mut ws).unwrap();
         assert!(ForceScheme::<f64, 2>::needs_gradients(&scheme));
         scheme.gradients(&ctx, &p, &nb, &mut ws).unwrap();
@@ -62,8 +90,19 @@ fn balsara_switch_separates_shear_from_compression() {
     // Converging flow along x (periodic, so a sine): compression with no vorticity.
     let comp = run(x.iter().map(|p| V2::new(-(tau * p.x).sin(), 0.0)).collect());
     let mean = |f: &[f64]| f.iter().sum::<f64>() / f.len() as f64;
-    assert!(mean(&shear) < 0.02, "shear: mean Balsara factor {}", mean(&shear));
+    assert!(
+        mean(&shear) < 0.02,
+        "shear: mean Balsara factor {}",
+        mean(&shear)
+    );
     // Where the compression is strong (near x = 0 and 1/2: |cos| > 0.5) the factor is ~1.
-    let strong: Vec<f64> = (0..n).filter(|&i| (tau * x[i].x).cos().abs() > 0.5).map(|i| comp[i]).collect();
-    assert!(mean(&strong) > 0.98, "compression: mean Balsara factor {}", mean(&strong));
+    let strong: Vec<f64> = (0..n)
+        .filter(|&i| (tau * x[i].x).cos().abs() > 0.5)
+        .map(|i| comp[i])
+        .collect();
+    assert!(
+        mean(&strong) > 0.98,
+        "compression: mean Balsara factor {}",
+        mean(&strong)
+    );
 }

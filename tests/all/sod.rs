@@ -3,7 +3,7 @@
 //! ranking the method promises (second-order GSPH beats first-order GSPH and standard SPH).
 //!
 //! Measured (f64; L1(ρ) at N = 300 / 600 / 1200):
-//! sph (M4, η = 2) 6.27e-3 / 3.15e-3 / 1.55e-3; cw03 7.57e-3 / 4.57e-3 / 2.72e-3;
+//! sph (M4, η = 2) 6.27e-3 / 3.15e-3 / 1.55e-3; cw03 (M4, η = 2) 7.93e-3 / 4.79e-3 / 2.85e-3;
 //! gsph1 1.04e-2 / 6.42e-3 / 3.83e-3; gsph2 (linear) 5.06e-3 / 2.61e-3 / 1.32e-3;
 //! gsph2 (cubic) 4.28e-3 / 2.06e-3 / 1.03e-3. Shocks and the contact limit L1 to first order;
 //! the thresholds below are those values plus 30 %.
@@ -49,7 +49,7 @@ fn l1(spec: &str, n: usize) -> f64 {
 /// (scheme, L1 threshold at 300, 600, 1200)
 const CASES: [(&str, [f64; 3]); 5] = [
     ("sph", [8.2e-3, 4.1e-3, 2.0e-3]),
-    ("cw03", [9.8e-3, 5.9e-3, 3.5e-3]),
+    ("cw03", [1.03e-2, 6.2e-3, 3.7e-3]),
     ("gsph1", [1.35e-2, 8.4e-3, 5.0e-3]),
     ("gsph2/exact/linear", [6.6e-3, 3.4e-3, 1.7e-3]),
     ("gsph2/exact/cubic", [5.6e-3, 2.7e-3, 1.35e-3]),
@@ -134,7 +134,14 @@ fn second_order_variants_beat_first_order() {
     use gsph::{Gsph, Order};
     fn run<S: ForceScheme<f64, 1>>(s: S) -> f64 {
         let tube = ShockTube::<f64, 1>::sod(300, 1.5).unwrap();
-        let mut sim = Simulation::new(s, tube.domain, tube.eos, tube.particles, RunConfig::default()).unwrap();
+        let mut sim = Simulation::new(
+            s,
+            tube.domain,
+            tube.eos,
+            tube.particles,
+            RunConfig::default(),
+        )
+        .unwrap();
         sim.run_until(0.2, |_| true).unwrap();
         l1_errors(&tube.exact, &sim.particles, 0.2).rho
     }
