@@ -35,17 +35,45 @@
 //! The profile is the row-mean normal acceleration `a_n h_l ρ_l / P₀` against `s/h_l`, where
 //! s is the distance from the interface, positive into the light side, a_n the acceleration
 //! component along the normal pointing into the light side, and **h_l = η (m/ρ_l)^{1/D} = η Δ_l,
-//! the nominal smoothing length of the light side with the scheme's own η** (1.2 for standard
-//! SPH, 1.5 for the Gaussian GSPH schemes). Positive a_n on the first light row is the repulsion
-//! of the paper (light particles pushed away from the step). The *peak* is the largest |row mean|
+//! the nominal smoothing length of the light side with the scheme's own η** (M4 kernel:
+//! 1.2 for `sph-eq10`, 1.2 in 2-D and 2.0 in 1-D for the library's `sph` and `cw03`; Gaussian
+//! kernel: 1.5). Positive a_n on the first light row is the repulsion of the paper (light
+//! particles pushed away from the step). The *peak* is the largest |row mean|
 //! of that quantity. Ratios between schemes compare **physical** accelerations on the same
 //! particle layout (units P₀/(ρ_l Δ_l), independent of η); the ratio of the normalised peaks is
-//! larger by η_GSPH/η_SPH = 1.25 and is reported as well.
+//! larger by η_GSPH/η_SPH (1.25 against `sph-eq10`) and is reported as well.
+//!
+//! # Schemes and what is asserted
+//!
+//! `sph-eq10` (the paper's Eq. 10: no grad-h terms, M4, η = 1.2) is the standard SPH of the
+//! figure; the library's default `sph` (grad-h terms) is measured too. Then `cw03/exact`
+//! (library: standard SPH's M4 kernel and η), the diagnostic `cw03-gauss` (CW03 with the
+//! Gaussian kernel of the GSPH families, η = 1.5), I02 GSPH first and second order with the
+//! linear and the cubic interpolant, and the diagnostic `gsph1-cubictol` (see
+//! [`crate::variants`]). The CW03 rows are reported, not asserted. Second order equals first
+//! order here to round-off: with P uniform and v = 0 the Riemann problems are contacts,
+//! P* = P₀ whatever the reconstructed densities.
+//!
+//! Asserted, from the issue: Eq.-10 SPH repels the first light row (a_n > 0, every case) with a
+//! repulsion peak in [0.13, 0.26] at 1:2 (1-D and 2-D); its repulsion peak·h is independent of
+//! the resolution within 5 % over a = 17, 29, 41; at **1:2**, the largest row force of I02 GSPH
+//! is below Eq.-10 SPH's with both interpolants and at most half of it with the cubic in 2-D
+//! (ratios of physical accelerations). At 1:10 the ratios are reported, not asserted: the
+//! issue's expectations are for 1:2, and at 1:10 in 2-D I02 GSPH with the linear interpolant
+//! is measured *not* below Eq.-10 SPH (ratio ≈ 1.00; 0.72 against grad-h SPH).
+//!
+//! **Library finding (cubic interpolant).** The library's `Cubic` switches to the linear
+//! interpolant unless `V'_i V'_j > 0`. On a lattice the density slope in the uniform regions is
+//! round-off noise of either sign, so the choice between cubic and linear is decided by noise:
+//! the two mirror-image interfaces of this scene differ by up to 6–8 % in peak (exactly equal
+//! for every other scheme), and the cubic profile changes with the slab thickness. The variant
+//! `gsph1-cubictol`, which zeroes slopes below 1e-8 (V_i + V_j)/Δs first, restores the mirror
+//! symmetry to round-off (rows "mirror symmetry").
 //!
 //! Every scheme's net force Σ m_i a_i must vanish to round-off: |Σ m a| / Σ m |a| < 1e-12. Far
-//! from the step (more than 8 h_l from both interfaces) a particle's density and force
-//! neighbourhoods (Gaussian: 3 h density support plus 3√2 h force reach, 7.3 h; M4: 4 h) see a
-//! perfect lattice, so the force is zero up to round-off: |a| h_l ρ_l/P₀ < 1e-10. Between
+//! from the step (more than 8 h_l from both interfaces; in 1-D the η = 2 schemes have no such
+//! particles, 32 Δ_l = 16 h_l) a particle's density and force neighbourhoods (Gaussian: 3 h
+//! density support plus 3√2 h force reach, 7.3 h; M4: 4 h) see a perfect lattice, so the force is zero up to round-off: |a| h_l ρ_l/P₀ < 1e-10. Between
 //! 4 h_l and 8 h_l the Gaussian's truncation at 3h (W(3h)/W(0) = e⁻⁹ = 1.2e-4) and the h
 //! variation near the step leave a small tail, reported but not asserted.
 
@@ -65,7 +93,9 @@ pub const P0: f64 = 1.0;
 /// Particles further than this many h_l from both interfaces are "far" (zero force expected).
 pub const FAR_H: f64 = 8.0;
 /// Thickness of each slab in light spacings (21 h_l for η = 1.5, 27 h_l for η = 1.2): every
-/// slab has particles further than [`FAR_H`] h_l from both of its interfaces.
+/// slab has particles further than [`FAR_H`] h_l from both of its interfaces, except for the
+/// η = 2 schemes of 1-D (the library's `sph` and `cw03`: 16 h_l, so no particle is further
+/// than 8 h_l and the far-field row does not cover them).
 pub const SLAB_ROWS: usize = 32;
 /// Bound on the net force relative to Σ m |a|.
 pub const NET_FORCE_BOUND: f64 = 1e-12;
@@ -83,7 +113,7 @@ pub const SCHEMES: [&str; 9] = [
     "sph-eq10",
     "sph",
     "cw03/exact",
-    "cw03-m4",
+    "cw03-gauss",
     "gsph1/exact/linear",
     "gsph1/exact/cubic",
     "gsph2/exact/linear",
@@ -606,7 +636,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         for other in [
             "sph",
             "cw03",
-            "cw03-m4",
+            "cw03-gauss",
             "gsph1-linear",
             "gsph1-cubic",
             "gsph2-linear",
@@ -620,7 +650,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             // Asserted at 1:2, where the issue's expectations are; 1:10 is reported.
             let cmp = match other {
                 _ if ratio != 2.0 => Cmp::Info,
-                "sph" | "cw03" | "cw03-m4" | "gsph1-cubictol" => Cmp::Info,
+                "sph" | "cw03" | "cw03-gauss" | "gsph1-cubictol" => Cmp::Info,
                 "gsph1-cubic" | "gsph2-cubic" if dim == 2 => Cmp::Below(CUBIC_2D_MAX_RATIO),
                 _ => Cmp::Below(1.0),
             };
@@ -629,8 +659,10 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
                 format!("{other}/sph-eq10"),
                 if other == "sph" {
                     format!("{tag}: grad-h SPH vs Eq. 10")
-                } else if other.starts_with("cw03") {
-                    format!("{tag}: CW03 (SPH momentum form) vs SPH")
+                } else if other == "cw03-gauss" {
+                    format!("{tag}: diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)")
+                } else if other == "cw03" {
+                    format!("{tag}: CW03 (SPH momentum form and kernel) vs SPH")
                 } else if other == "gsph1-cubictol" {
                     format!("{tag}: diagnostic: cubic with round-off slopes zeroed")
                 } else {
@@ -659,11 +691,12 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             .filter_map(|s| finest(&of(&short(s))))
             .collect();
         let worst = |f: &dyn Fn(&Profile) -> f64| -> (f64, String) {
-            all.iter()
-                .map(|p| (f(p), short(&p.scheme)))
-                .fold((f64::NEG_INFINITY, String::new()), |a, b| {
+            all.iter().map(|p| (f(p), short(&p.scheme))).fold(
+                (f64::NEG_INFINITY, String::new()),
+                |a, b| {
                     if b.0 > a.0 { b } else { a }
-                })
+                },
+            )
         };
         let (v, who) = worst(&|p| p.net_force);
         out.push(Row::new(
@@ -786,7 +819,7 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
             "sph-eq10",
             "sph",
             "cw03",
-            "cw03-m4",
+            "cw03-gauss",
             "gsph1-linear",
             "gsph1-cubic",
         ];

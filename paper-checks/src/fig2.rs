@@ -29,6 +29,25 @@
 //! A = 0.01π, κ = 2. t_sc = L_y / c_u = π/2. The schemes are the library's defaults
 //! (`sph`, `cw03/exact`, `gsph1/exact/linear`, `gsph2/exact/linear`), adaptive h.
 //!
+//! # Schemes, and a measured kernel dependence
+//!
+//! `sph` (library default, grad-h terms, KDK), `sph-eq10` (the paper's Eq. 10), `cw03/exact`
+//! (library: standard SPH's M4 kernel and η = 1.2, literally "the same momentum equation of the
+//! standard SPH, but an RPS instead of the artificial viscosity"), `gsph1/exact/linear`,
+//! `gsph2/exact/linear`, and the diagnostic `cw03-gauss` (CW03 with the Gaussian kernel of the
+//! I02 GSPH families at η = 1.5, see [`crate::variants`]), reported but not asserted.
+//!
+//! Both SPH forms and the library's `cw03/exact` damp and invert the interface as the issue
+//! expects (asserted), I02 GSPH keeps it (asserted). **Kernel dependence (measured):** with the
+//! Gaussian kernel at η = 1.5, CW03 does **not** damp: `cw03-gauss` has ratio ≈ 0.92 at
+//! 2.7 t_sc and 0.85 at 4 t_sc at N = 2520 (0.96 and 0.92 at N = 10080), while the same
+//! momentum form with M4 at η = 1.2 reaches 0.13 at 2.7 t_sc. Standard SPH with the Gaussian at
+//! η = 1.5 (the variant `sph-gauss`, a diagnostic, not in [`SCHEMES`]) also damps much less
+//! (0.865 at 2.7 t_sc). So the kernel (and η), not the Riemann solver, decides whether the
+//! SPH momentum form damps the interface; the static force of Fig. 1 is comparable for these
+//! schemes, so the difference is in how the force responds to the interface's curvature.
+//! Viscosity is not the cause: SPH without viscosity damps too.
+//!
 //! # Metric
 //!
 //! The interface amplitude is the cos κx Fourier coefficient of the vertical displacement of
@@ -64,13 +83,13 @@ pub const NX_DEFAULT: usize = 40;
 /// The larger resolution of the ignored test.
 pub const NX_LARGE: usize = 80;
 
-/// The schemes of the figure: the library's specs and `cw03-m4`, the simplest GSPH with
-/// standard SPH's kernel (see [`crate::variants`]).
+/// The schemes of the figure: the library's specs, `sph-eq10` and the diagnostic `cw03-gauss`,
+/// the simplest GSPH with the Gaussian kernel of the GSPH families (see [`crate::variants`]).
 pub const SCHEMES: [&str; 6] = [
     "sph",
     "sph-eq10",
     "cw03/exact",
-    "cw03-m4",
+    "cw03-gauss",
     "gsph1/exact/linear",
     "gsph2/exact/linear",
 ];
@@ -524,20 +543,29 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
         let name = r.label.as_str();
         let n_tag = format!("N={}", d.n);
         match name {
-            "sph" | "sph-eq10" | "cw03" | "cw03-m4" | "sph-gauss" => {
+            "sph" | "sph-eq10" | "cw03" | "cw03-gauss" | "sph-gauss" => {
+                // The Gaussian-kernel variants are diagnostics (kernel dependence, see the
+                // module docs): reported, not asserted.
+                let diagnostic = name.ends_with("-gauss");
                 out.push(Row::new(
                     "fig2",
                     name,
                     match name {
                         "sph" => "SPH (grad-h) damps the interface (ratio < 0.2 before 3.2 t_sc)",
                         "sph-eq10" => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
-                        "cw03-m4" => "simplest GSPH (SPH's M4 kernel) damps it too",
-                        "cw03" => "simplest GSPH (library: Gaussian, eta 1.5) damps it too",
-                        _ => "SPH-form momentum damps the interface",
+                        "cw03" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
+                        "cw03-gauss" => {
+                            "diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)"
+                        }
+                        _ => "diagnostic: standard SPH with the Gaussian kernel (eta 1.5)",
                     },
                     format!("first t/t_sc with ratio < {SPH_LOW} ({n_tag})"),
                     d.first_below(SPH_LOW),
-                    Cmp::Below(SPH_LOW_BY),
+                    if diagnostic {
+                        Cmp::Info
+                    } else {
+                        Cmp::Below(SPH_LOW_BY)
+                    },
                 ));
             }
             _ => {
@@ -722,14 +750,14 @@ pub fn write_outputs(runs: &[SchemeRun], dir: &Path, suffix: &str) -> Result<Vec
     crate::plot::render(&curves, &path).map_err(|e| e.to_string())?;
     files.push(path.display().to_string());
 
-    // Snapshots: rows = times, columns = schemes.
+    // Snapshots: rows = schemes, columns = times (the paper has two schemes as columns).
     for (zoom, name, cell) in [
         (false, "fig2_snapshots", (440u32, 470u32)),
         (true, "fig2_snapshots_zoom", (620u32, 300u32)),
     ] {
         let mut cells = Vec::new();
-        for &t in &SNAPSHOTS {
-            for r in runs {
+        for r in runs {
+            for &t in &SNAPSHOTS {
                 let Some(s) = r.snapshots.iter().find(|s| (s.t - t).abs() < 1e-6) else {
                     continue;
                 };
@@ -753,8 +781,8 @@ pub fn write_outputs(runs: &[SchemeRun], dir: &Path, suffix: &str) -> Result<Vec
                 "Fig. 2 snapshots{} (blue: upper rho=1, orange: lower rho=2), N = {n}",
                 if zoom { ", |y| < 0.35" } else { "" }
             ),
-            rows: SNAPSHOTS.len(),
-            cols: runs.len().max(1),
+            rows: runs.len().max(1),
+            cols: SNAPSHOTS.len(),
             cell_px: cell,
             cells,
         };

@@ -23,7 +23,8 @@ Usage: paper-checks [--check fig1|fig2] [--out <dir>] [--nx <n>] [--json] [--hel
                      fig1: force across a density step in pressure equilibrium (1-D, 2-D;
                            1:2 and 1:10; standard SPH, CW03, I02 GSPH linear/cubic)
                      fig2: perturbation damping test of section 3.2 to 4 t_sc
-  --out <dir>        folder for the CSV and PNG files (default paper-checks/out)
+  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
+                     (default paper-checks/out)
   --nx <n>           Fig. 2 resolution: upper-layer columns (default 40, N = 2520;
                      80 gives N = 10080)
   --json             print the rows as a JSON array instead of a table
@@ -108,10 +109,17 @@ fn main() -> ExitCode {
             }
         }
     }
+    let (table, json) = (report::table(&rows), report::json(&rows));
+    for (name, text) in [("checks.txt", &table), ("checks.json", &json)] {
+        let path = opts.out.join(name);
+        if let Err(e) = std::fs::write(&path, text) {
+            eprintln!("warning: {}: {e}", path.display());
+        }
+    }
     if opts.json {
-        println!("{}", report::json(&rows));
+        println!("{json}");
     } else {
-        print!("{}", report::table(&rows));
+        print!("{table}");
     }
     let asserted = rows.iter().filter(|r| r.asserted()).count();
     let failed = rows.iter().filter(|r| !r.pass).count();

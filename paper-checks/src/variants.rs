@@ -4,11 +4,13 @@
 //! - `sph-eq10`: standard SPH in the literal form of the paper's Eq. 10 (no grad-h terms,
 //!   pressure terms with the mean kernel W̄), M4, η = 1.2 ([`StandardSph::eq10`]). The
 //!   library's `sph` spec has grad-h terms by default.
-//! - `cw03-m4`: the simplest GSPH with **standard SPH's kernel** (M4 cubic spline, η = 1.2)
-//!   and the exact Riemann solver: literally "the same momentum equation of the standard SPH,
-//!   but [with] an RPS instead of the artificial viscosity" (CIN10 §3.3). The library's `cw03`
-//!   family uses the Gaussian with η = 1.5 instead.
-//! - `sph-gauss`: standard SPH with the Gaussian kernel and η = 1.5 (the GSPH kernel).
+//! - `cw03-gauss`: the simplest GSPH (CW03 momentum form, exact Riemann solver) with the
+//!   **Gaussian kernel of the I02 GSPH families** at η = 1.5. A diagnostic of the kernel
+//!   dependence: the library's `cw03` family uses standard SPH's M4 kernel and η (1.2 in 2-D,
+//!   2.0 in 1-D), as "the same momentum equation of the standard SPH, but [with] an RPS instead
+//!   of the artificial viscosity" (CIN10 §3.3) suggests.
+//! - `sph-gauss`: standard SPH with the Gaussian kernel and η = 1.5 (the GSPH kernel), the
+//!   same diagnostic for standard SPH.
 //! - `gsph1-cubictol`: I02 GSPH, first order, with the library's cubic interpolant whose
 //!   slopes are first set to zero when they are at round-off level
 //!   (|V'| < 1e-8 (V_i + V_j)/Δs). A diagnostic of the library's `V'_i V'_j > 0` switch, which
@@ -52,7 +54,7 @@ pub fn visit<T: Real, const D: usize, V: SchemeVisitor<T, D>>(
 ) -> Result<V::Output, String> {
     Ok(match name {
         "sph-eq10" => visitor.visit(StandardSph::eq10(CubicSpline, 1.2), 1.2),
-        "cw03-m4" => visitor.visit(Gsph::cw03(CubicSpline, Exact::default(), 1.2), 1.2),
+        "cw03-gauss" => visitor.visit(Gsph::cw03(Gaussian, Exact::default(), 1.5), 1.5),
         "sph-gauss" => visitor.visit(StandardSph::new(Gaussian, 1.5), 1.5),
         "gsph1-cubictol" => visitor.visit(
             Gsph::i02(Gaussian, CubicTol, Exact::default(), Order::First, 1.5),

@@ -8,12 +8,12 @@
 use paper_checks::fig2::{self, DampingRun, Equilibrium, NX_DEFAULT, NX_LARGE};
 use paper_checks::report::{assert_all, table};
 
-/// Every scheme of the figure except the library's `cw03/exact` (Gaussian kernel), whose
-/// claim is a known deviation (see `fig2_cw03_library_kernel_damps`).
+/// Every asserted scheme of the figure (the diagnostic `cw03-gauss`, an info row only, is run
+/// by the main job: `cargo run --release -p paper-checks -- --check fig2`).
 const TESTED: [&str; 5] = [
     "sph",
     "sph-eq10",
-    "cw03-m4",
+    "cw03/exact",
     "gsph1/exact/linear",
     "gsph2/exact/linear",
 ];
@@ -37,14 +37,17 @@ fn fig2_claims_hold() {
     run(&TESTED, NX_DEFAULT);
 }
 
-/// The issue expects the simplest GSPH to damp like SPH. With the library's `cw03` family
-/// (Gaussian kernel, η = 1.5) it does not at N = 2520 (ratio ≈ 0.92 at 2.7 t_sc) nor at
-/// N = 10080 (≈ 0.96); with SPH's M4 kernel (`cw03-m4`, tested above) it does. Ignored until
-/// that is resolved: `cargo test --release -p paper-checks --test fig2 -- --ignored cw03`.
+/// The issue expects the simplest GSPH to damp like SPH. The library's `cw03` family (standard
+/// SPH's M4 kernel, η = 1.2) is asserted at N = 2520 in `fig2_claims_hold`; this checks it at
+/// the larger resolution, nx = 80 (N = 10080), and is expected to pass (measured: ratio < 0.2
+/// from 2.41 t_sc, 0.086 at 2.7 t_sc, −0.26 at 4 t_sc; with the Gaussian at η = 1.5, the
+/// variant `cw03-gauss`, CW03 did not damp: ratio ≈ 0.96 at 2.7 t_sc at N = 10080).
+/// About 25 s in release (991 steps), which would lengthen the default run by half, so ignored:
+/// `cargo test --release -p paper-checks --test fig2 -- --ignored cw03`.
 #[test]
-#[ignore = "known deviation: library cw03 (Gaussian, eta 1.5) does not damp; see the doc comment"]
-fn fig2_cw03_library_kernel_damps() {
-    run(&["cw03/exact"], NX_DEFAULT);
+#[ignore = "large: cargo test --release -p paper-checks --test fig2 -- --ignored cw03"]
+fn fig2_cw03_library_damps_large() {
+    run(&["cw03/exact"], NX_LARGE);
 }
 
 /// nx = 80 (N = 10080), every scheme: several minutes in release.

@@ -48,6 +48,8 @@ Options:
   --max-nx <nx>    largest nx of the damping ladder 16, 24, 32, 48, 64, 96, 128 (default 32
                    with --quick, 64 otherwise)
   --no-damping     skip the damping test
+  --cpu-time       plot CPU time (Linux schedstat) instead of wall time: robust on a shared
+                   machine; both are in the CSV
   --threads <k>    rayon threads per run (default 1)
   --help           this text";
 
@@ -311,11 +313,20 @@ struct Row {
     pareto: bool,
 }
 
+/// Plot (and the Pareto front) against CPU time instead of wall time (`--cpu-time`).
+static USE_CPU_TIME: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 impl Row {
+    /// (time, error) of a successful run: wall time, or CPU time with `--cpu-time`.
     fn point(&self) -> Option<(f64, f64)> {
         let o = self.result.as_ref().ok()?;
         let err = o.error;
-        (err.is_finite() && err > 0.0 && o.wall > 0.0).then_some((o.wall, err))
+        let t = if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
+            o.cpu?.0
+        } else {
+            o.wall
+        };
+        (err.is_finite() && err > 0.0 && t > 0.0).then_some((t, err))
     }
 }
 
@@ -483,7 +494,13 @@ fn chart(
     })
 }
 
-const WALL: &str = "wall time per run [s]";
+fn time_label() -> &'static str {
+    if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
+        "CPU time per run [s]"
+    } else {
+        "wall time per run [s]"
+    }
+}
 const SOD_ERR: &str = "Sod L1(ρ) at t = 0.2";
 const DAMP_ERR: &str = "damping |1 − A(4 t_sc)/A(0)|";
 
@@ -540,28 +557,28 @@ fn figure(
     let mut cells = vec![
         chart(
             "Sod: all runs, by family",
-            WALL,
+            time_label(),
             SOD_ERR,
             by_family,
             Some(sod_front),
         ),
         chart(
             "Sod: families (exact solver, linear, f64)",
-            WALL,
+            time_label(),
             SOD_ERR,
             variant_series(rows, Test::Sod, &families, false),
             Some(sod_front),
         ),
         chart(
             "Sod: Riemann solvers (gsph2, linear, f64)",
-            WALL,
+            time_label(),
             SOD_ERR,
             variant_series(rows, Test::Sod, &solvers, false),
             Some(sod_front),
         ),
         chart(
             "Sod: interpolant, order and precision",
-            WALL,
+            time_label(),
             SOD_ERR,
             variant_series(rows, Test::Sod, &interp, false),
             Some(sod_front),
@@ -589,9 +606,14 @@ fn figure(
     let mut nrows = 2;
     if rows.iter().any(|r| r.test == Test::Damping) {
         nrows = 3;
+        let title = if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
+            "Fig. 2 damping: error vs CPU time"
+        } else {
+            "Fig. 2 damping: error vs wall time"
+        };
         cells.push(chart(
-            "Fig. 2 damping: error vs wall time",
-            WALL,
+            title,
+            time_label(),
             DAMP_ERR,
             variant_series(rows, Test::Damping, damping_vars, false),
             Some(front(Test::Damping)),
@@ -637,8 +659,13 @@ fn figure(
     }
     Figure {
         title: format!(
-            "Speed vs accuracy: 1-D Sod tube and the Fig. 2 damping test ({threads} thread{})",
-            if threads == 1 { "" } else { "s" }
+            "Speed vs accuracy: 1-D Sod tube and the Fig. 2 damping test ({threads} thread{}, {})",
+            if threads == 1 { "" } else { "s" },
+            if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
+                "CPU time"
+            } else {
+                "wall time"
+            }
         ),
         rows: nrows,
         cols: 3,
@@ -683,6 +710,7 @@ fn parse() -> Result<Option<Opts>, String> {
             "--help" | "-h" => return Ok(None),
             "--quick" => quick = true,
             "--no-damping" => damping = false,
+            "--cpu-time" => USE_CPU_TIME.store(true, std::sync::atomic::Ordering::Relaxed),
             "--out" => out = PathBuf::from(value("--out")?),
             "--max-n" => max_n = Some(number("--max-n", 100)?),
             "--max-nx" => max_nx = Some(number("--max-nx", 16)?),
@@ -825,13 +853,14 @@ fn real_main() -> Result<(), String> {
             continue;
         }
         println!(
-            "{:<8} {:<28} {:>6} {:>11} {:>9} {:>12}  (largest resolution of each variant)",
+            "{:<8} {:<28} {:>6} {:>11} {:>9} {:>9} {:>12}  (largest resolution of each variant)",
             test.as_str(),
             "variant",
             "N",
             "error",
             "wall s",
-            "us/part-step"
+            "cpu s",
+            "cpu us/p-step"
         );
         for var in list.iter() {
             if let Some(r) = rows
@@ -840,18 +869,28 @@ fn real_main() -> Result<(), String> {
                 .max_by_key(|r| r.n_requested)
             {
                 let o = r.result.as_ref().unwrap();
+                let cpu = o.cpu.map_or(f64::NAN, |c| c.0);
                 println!(
-                    "{:<8} {:<28} {:>6} {:>11.4e} {:>9.3} {:>12.3}",
+                    "{:<8} {:<28} {:>6} {:>11.4e} {:>9.3} {:>9.3} {:>12.3}",
                     "",
                     var.label(),
                     o.n,
                     o.error,
                     o.wall,
-                    1e6 * o.wall / (o.n as f64 * o.steps as f64)
+                    cpu,
+                    1e6 * cpu / (o.n as f64 * o.steps as f64)
                 );
             }
         }
-        println!("Pareto front of {} (wall s, error, run):", test.as_str());
+        println!(
+            "Pareto front of {} ({} s, error, run):",
+            test.as_str(),
+            if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
+                "CPU"
+            } else {
+                "wall"
+            }
+        );
         for r in rows.iter().filter(|r| r.test == test && r.pareto) {
             let (w, e) = r.point().unwrap();
             println!(
