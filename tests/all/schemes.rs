@@ -359,8 +359,15 @@ fn riemann_failure_is_reported() {
 /// list order), for every scheme.
 #[test]
 fn steps_independent_of_thread_count() {
-    fn run<S: ForceScheme<f64, 2> + Copy + Send>(s: S, eta: f64, threads: usize) -> Particles<f64, 2> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    fn run<S: ForceScheme<f64, 2> + Copy + Send>(
+        s: S,
+        eta: f64,
+        threads: usize,
+    ) -> Particles<f64, 2> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let (domain, eos, p) = random_box::<2>(11, 20, 0.3, eta);
             let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
@@ -373,6 +380,9 @@ fn steps_independent_of_thread_count() {
     for_each_scheme!(|s, eta| {
         let (a, b) = (run(s, eta, 1), run(s, eta, 2));
         let name = ForceScheme::<f64, 2>::name(&s);
-        assert!(a.x == b.x && a.v == b.v && a.u == b.u && a.rho == b.rho, "{name}: 1 and 2 threads differ");
+        assert!(
+            a.x == b.x && a.v == b.v && a.u == b.u && a.rho == b.rho,
+            "{name}: 1 and 2 threads differ"
+        );
     });
 }
