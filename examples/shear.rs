@@ -35,9 +35,8 @@ fn task_times() -> Option<(f64, f64)> {
     Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
 }
 
-use gsph::nalgebra::SVector;
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
-use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, Real, RunConfig, Simulation};
+use gsph::{ForceScheme, Real, RunConfig, Simulation};
 
 const HELP: &str = "\
 Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step
@@ -52,73 +51,6 @@ Options:
   --threads <k>                     rayon threads (default: all cores)
   --json                            print one JSON object instead of text
   --help                            this text";
-
-/// Shear-layer parameters (McNally et al. 2012).
-const RHO1: f64 = 1.0;
-const RHO2: f64 = 2.0;
-const V1: f64 = 0.5;
-const V2: f64 = -0.5;
-const L_RAMP: f64 = 0.025;
-const P0: f64 = 2.5;
-const GAMMA: f64 = 5.0 / 3.0;
-const VY_AMP: f64 = 0.01;
-
-/// McNally's smoothed profile of a quantity with value `a` outside and `b` inside the band.
-fn ramp(y: f64, a: f64, b: f64) -> f64 {
-    let m = 0.5 * (a - b);
-    if y < 0.25 {
-        a - m * ((y - 0.25) / L_RAMP).exp()
-    } else if y < 0.5 {
-        b + m * ((0.25 - y) / L_RAMP).exp()
-    } else if y < 0.75 {
-        b + m * ((y - 0.75) / L_RAMP).exp()
-    } else {
-        a - m * ((0.75 - y) / L_RAMP).exp()
-    }
-}
-
-/// The scene: box, gas and particles (tag 1 for particles starting in the dense band).
-fn shear_scene<T: Real>(
-    nx: usize,
-    eta: f64,
-) -> Result<(Domain<T, 2>, IdealGas<T>, Particles<T, 2>), String> {
-    let domain = Domain::new(
-        SVector::<T, 2>::zeros(),
-        SVector::<T, 2>::repeat(T::one()),
-        [Boundary::Periodic; 2],
-    )
-    .map_err(|e| e.to_string())?;
-    let eos = IdealGas::new(T::c(GAMMA)).map_err(|e| e.to_string())?;
-    let dx = 1.0 / nx as f64;
-    let n = nx * nx;
-    let (mut x, mut v, mut m, mut u, mut h, mut tag) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
-    for ky in 0..nx {
-        let y = (ky as f64 + 0.5) * dx;
-        let rho = ramp(y, RHO1, RHO2);
-        let vx = ramp(y, V1, V2);
-        for kx in 0..nx {
-            let xx = (kx as f64 + 0.5) * dx;
-            let vy = VY_AMP * (4.0 * std::f64::consts::PI * xx).sin();
-            x.push(SVector::<T, 2>::new(T::c(xx), T::c(y)));
-            v.push(SVector::<T, 2>::new(T::c(vx), T::c(vy)));
-            m.push(T::c(rho * dx * dx));
-            u.push(T::c(P0 / ((GAMMA - 1.0) * rho)));
-            h.push(T::c(eta * dx));
-            tag.push(u32::from(y > 0.25 && y < 0.75));
-        }
-    }
-    let particles = Particles::new(x, v, m, u, h)
-        .and_then(|p| p.with_tags(tag))
-        .map_err(|e| e.to_string())?;
-    Ok((domain, eos, particles))
-}
 
 struct Opts {
     nx: usize,
@@ -144,7 +76,8 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
     type Output = Result<Report, String>;
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
         let o = self.0;
-        let (domain, eos, particles) = shear_scene::<T>(o.nx, eta)?;
+        let (domain, eos, particles) =
+            gsph::scene::shear_layer::<T>(o.nx, eta).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = particles.len();
         let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())

@@ -40,14 +40,13 @@ use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
 use gsph::density::{HMode, compute_density};
 use gsph::interpolant::Linear;
 use gsph::kernel::{CubicSpline, Gaussian, Kernel};
-use gsph::nalgebra::SVector;
 use gsph::neighbours::{Neighbours, Reach, unpack};
 use gsph::riemann::{Acoustic, Exact, Hllc, RiemannSolver, State, VanLeer};
 use gsph::scheme::Ctx;
 use gsph::scheme::gradients::{Gradients, Wanted};
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
 use gsph::{
-    Boundary, Derivatives, Domain, ForceScheme, Gsph, IdealGas, Order, Particles, Real, RunConfig,
+    Derivatives, Domain, ForceScheme, Gsph, IdealGas, Order, Particles, Real, RunConfig,
     Simulation, StandardSph,
 };
 use std::hint::black_box;
@@ -55,56 +54,9 @@ use std::hint::black_box;
 // ---------------------------------------------------------------------------------------------
 // The scene (same as examples/shear.rs)
 
-const GAMMA: f64 = 5.0 / 3.0;
-const L_RAMP: f64 = 0.025;
-
-fn ramp(y: f64, a: f64, b: f64) -> f64 {
-    let m = 0.5 * (a - b);
-    if y < 0.25 {
-        a - m * ((y - 0.25) / L_RAMP).exp()
-    } else if y < 0.5 {
-        b + m * ((0.25 - y) / L_RAMP).exp()
-    } else if y < 0.75 {
-        b + m * ((y - 0.75) / L_RAMP).exp()
-    } else {
-        a - m * ((0.75 - y) / L_RAMP).exp()
-    }
-}
-
-/// McNally's smooth shear layer on an nx × nx lattice, m_i = ρ(y_i) Δx², h = η Δx.
+/// McNally's smooth shear layer (`gsph::scene::shear_layer`), h = η Δx.
 fn shear_scene<T: Real>(nx: usize, eta: f64) -> (Domain<T, 2>, IdealGas<T>, Particles<T, 2>) {
-    let domain = Domain::new(
-        SVector::<T, 2>::zeros(),
-        SVector::<T, 2>::repeat(T::one()),
-        [Boundary::Periodic; 2],
-    )
-    .expect("unit box");
-    let eos = IdealGas::new(T::c(GAMMA)).expect("gamma");
-    let dx = 1.0 / nx as f64;
-    let n = nx * nx;
-    let (mut x, mut v, mut m, mut u, mut h) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
-    for ky in 0..nx {
-        let y = (ky as f64 + 0.5) * dx;
-        let rho = ramp(y, 1.0, 2.0);
-        let vx = ramp(y, 0.5, -0.5);
-        for kx in 0..nx {
-            let xx = (kx as f64 + 0.5) * dx;
-            let vy = 0.01 * (4.0 * std::f64::consts::PI * xx).sin();
-            x.push(SVector::<T, 2>::new(T::c(xx), T::c(y)));
-            v.push(SVector::<T, 2>::new(T::c(vx), T::c(vy)));
-            m.push(T::c(rho * dx * dx));
-            u.push(T::c(2.5 / ((GAMMA - 1.0) * rho)));
-            h.push(T::c(eta * dx));
-        }
-    }
-    let particles = Particles::new(x, v, m, u, h).expect("particles");
-    (domain, eos, particles)
+    gsph::scene::shear_layer(nx, eta).expect("shear scene")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -113,18 +65,18 @@ fn shear_scene<T: Real>(nx: usize, eta: f64) -> (Domain<T, 2>, IdealGas<T>, Part
 /// The density kernel of a scheme family.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
-    /// Gaussian, η = 1.5 (CW03, I02 first and second order).
+    /// Gaussian, η = 1.5 (I02 first and second order).
     Gauss,
-    /// M4 cubic spline, η = 1.2 (standard SPH).
+    /// M4 cubic spline, η = 1.2 (standard SPH and CW03).
     M4,
 }
 
 impl Kind {
     fn of(family: Family) -> Self {
-        if family == Family::Sph {
-            Kind::M4
-        } else {
-            Kind::Gauss
+        // The kernels of `gsph::select`: standard SPH and CW03 share M4.
+        match family {
+            Family::Sph | Family::Cw03 => Kind::M4,
+            Family::Gsph1 | Family::Gsph2 => Kind::Gauss,
         }
     }
     fn label(self) -> &'static str {

@@ -1,7 +1,9 @@
 //! Initial conditions: lattices and the scenes built from them.
 
 pub mod lattice;
+pub mod shear;
 pub mod shock_tube;
 
 pub use lattice::lattice;
+pub use shear::shear_layer;
 pub use shock_tube::{L1, ShockTube, l1_errors};
