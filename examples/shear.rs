@@ -66,6 +66,8 @@ struct Report {
     t_end: f64,
     neighbours: (f64, f64),
     threads: usize,
+    /// Wall-clock seconds per phase of the timed steps.
+    timings: gsph::Timings,
     /// CPU time and run-queue wait of the timed steps (all threads), if known.
     cpu: Option<(f64, f64)>,
 }
@@ -85,6 +87,7 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
         let t0 = Instant::now();
         sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
         let warmup = t0.elapsed().as_secs_f64();
+        sim.reset_timings();
         let before = task_times();
         let start = Instant::now();
         for _ in 0..o.steps {
@@ -104,6 +107,7 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
             t_end: sim.time,
             neighbours: sim.neighbour_counts(),
             threads: rayon::current_num_threads(),
+            timings: sim.timings(),
             cpu,
         })
     }
@@ -173,6 +177,22 @@ fn real_main() -> Result<(), String> {
         ),
         None => String::new(),
     };
+    let t = &report.timings;
+    let per_ps = 1e6 / (report.n as f64 * report.steps as f64);
+    let phases = [
+        ("density", t.density),
+        ("gradients", t.gradients),
+        ("force_build", t.force_build),
+        ("time_step", t.time_step),
+        ("forces", t.forces),
+        ("update", t.update),
+    ];
+    let phase_json = phases
+        .iter()
+        .map(|(k, v)| format!("\"{k}\":{:.4}", v * per_ps))
+        .collect::<Vec<_>>()
+        .join(",");
+    let cpu_json = format!("{cpu_json},\"us_per_particle_step_by_phase\":{{{phase_json}}}");
     if args.flag("json") {
         println!(
             "{{\"scene\":\"shear\",\"scheme\":\"{}\",\"solver\":\"{}\",\"interp\":\"{}\",\"name\":\"{}\",\"precision\":\"{precision}\",\"threads\":{},\"nx\":{nx},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu_json}}}",
@@ -206,6 +226,11 @@ fn real_main() -> Result<(), String> {
                 1e6 * cpu / (report.n as f64 * report.steps as f64)
             );
         }
+        let text: Vec<String> = phases
+            .iter()
+            .map(|(k, v)| format!("{k} {:.3}", v * per_ps))
+            .collect();
+        println!("µs per particle-step by phase (wall clock): {}", text.join(", "));
         println!(
             "mean neighbours: density (gather list, with the 1.3 search margin) {:.1}, force {:.1}",
             report.neighbours.0, report.neighbours.1

@@ -72,6 +72,40 @@ pub struct StepInfo {
     pub step: u64,
 }
 
+/// Wall-clock seconds spent in each phase of the steps so far (all threads together count once:
+/// these are elapsed times of the driver's phases, not CPU time). [`Simulation::timings`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// [`ForceScheme::density`]: the density's neighbour build and the h iteration.
+    pub density: f64,
+    /// [`ForceScheme::gradients`].
+    pub gradients: f64,
+    /// The force loop's symmetric neighbour build and its reverse index.
+    pub force_build: f64,
+    /// [`ForceScheme::time_step`] and the force criterion.
+    pub time_step: f64,
+    /// [`ForceScheme::forces`].
+    pub forces: f64,
+    /// Updates of x, v, u, the saved state and the periodic reordering by cell.
+    pub update: f64,
+}
+
+impl Timings {
+    /// The sum of all phases.
+    pub fn total(&self) -> f64 {
+        self.density + self.gradients + self.force_build + self.time_step + self.forces + self.update
+    }
+}
+
+/// Adds the elapsed time of `f` to `slot`.
+#[inline]
+fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
+    let t = std::time::Instant::now();
+    let r = f();
+    *slot += t.elapsed().as_secs_f64();
+    r
+}
+
 /// A scene in motion: particles, box, equation of state and scheme, stepped to an end time.
 pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     pub scheme: S,
@@ -91,6 +125,7 @@ pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     evaluated: bool,
     half_v: Vec<SVector<T, D>>,
     half_u: Vec<T>,
+    timings: Timings,
 }
 
 impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
@@ -133,12 +168,23 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             evaluated: false,
             half_v: Vec::new(),
             half_u: Vec::new(),
+            timings: Timings::default(),
         })
     }
 
     /// The scheme's workspace (gradients etc.) as of the last evaluation.
     pub fn workspace(&self) -> &S::Workspace {
         &self.workspace
+    }
+
+    /// Time spent in each phase since the simulation was made or [`Simulation::reset_timings`].
+    pub fn timings(&self) -> Timings {
+        self.timings
+    }
+
+    /// Zeroes the phase timings (e.g. after warm-up steps).
+    pub fn reset_timings(&mut self) {
+        self.timings = Timings::default();
     }
 
     /// Mean neighbour counts of the last (density, force) loops.
@@ -153,25 +199,32 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             eos: &self.eos,
             dt: T::zero(),
         };
-        self.scheme.density(
-            &ctx,
-            &mut self.particles,
-            &mut self.nb_density,
-            &mut self.workspace,
-        )?;
+        let tm = &mut self.timings;
+        timed(&mut tm.density, || {
+            self.scheme.density(
+                &ctx,
+                &mut self.particles,
+                &mut self.nb_density,
+                &mut self.workspace,
+            )
+        })?;
         if self.scheme.needs_gradients() {
-            self.scheme
-                .gradients(&ctx, &self.particles, &self.nb_density, &mut self.workspace)?;
+            timed(&mut tm.gradients, || {
+                self.scheme
+                    .gradients(&ctx, &self.particles, &self.nb_density, &mut self.workspace)
+            })?;
         }
-        self.nb_force.build(
-            &self.domain,
-            &self.particles.x,
-            &self.particles.h,
-            self.scheme.force_reach(),
-            Reach::Symmetric,
-        )?;
-        self.nb_force.compute_reverse();
-        Ok(())
+        timed(&mut tm.force_build, || -> Result<()> {
+            self.nb_force.build(
+                &self.domain,
+                &self.particles.x,
+                &self.particles.h,
+                self.scheme.force_reach(),
+                Reach::Symmetric,
+            )?;
+            self.nb_force.compute_reverse();
+            Ok(())
+        })
     }
 
     fn forces(&mut self, dt: T) -> Result<()> {
@@ -180,13 +233,15 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             eos: &self.eos,
             dt,
         };
-        self.scheme.forces(
-            &ctx,
-            &self.particles,
-            &self.nb_force,
-            &mut self.workspace,
-            &mut self.derivatives,
-        )
+        timed(&mut self.timings.forces, || {
+            self.scheme.forces(
+                &ctx,
+                &self.particles,
+                &self.nb_force,
+                &mut self.workspace,
+                &mut self.derivatives,
+            )
+        })
     }
 
     /// One force evaluation at the current state with Δt = 0 (e.g. the acceleration profile of
@@ -232,6 +287,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     /// Advances one step, at most to `t_end`. On error the state before the step is restored.
     pub fn advance(&mut self, t_end: f64) -> Result<StepInfo> {
         let (step, time) = (self.step, self.time);
+        let started = std::time::Instant::now();
+        let phases_before = self.timings.total();
         if self.config.sort_every > 0 && step > 0 && step % self.config.sort_every == 0 {
             self.sort_by_cell();
         }
@@ -241,6 +298,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             Integrator::I02 => self.try_step(t_end),
             Integrator::Kdk => self.try_step_kdk(t_end),
         };
+        let phases = self.timings.total() - phases_before;
+        self.timings.update += (started.elapsed().as_secs_f64() - phases).max(0.0);
         match result {
             Ok(dt) => {
                 self.step += 1;
@@ -287,7 +346,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     fn try_step(&mut self, t_end: f64) -> Result<f64> {
         self.evaluated = false;
         self.prepare()?;
-        let dtf = self.choose_dt(t_end)?;
+        let mut slot = self.timings.time_step;
+        let dtf = timed(&mut slot, || self.choose_dt(t_end));
+        self.timings.time_step = slot;
+        let dtf = dtf?;
         let dt = T::c(dtf);
         self.forces(dt)?;
         let half = T::c(0.5);
@@ -334,7 +396,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             self.forces(T::zero())?;
             self.evaluated = true;
         }
-        let dtf = self.choose_dt(t_end)?;
+        let mut slot = self.timings.time_step;
+        let dtf = timed(&mut slot, || self.choose_dt(t_end));
+        self.timings.time_step = slot;
+        let dtf = dtf?;
         let dt = T::c(dtf);
         let half = T::c(0.5) * dt;
         let domain = self.domain;

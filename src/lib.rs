@@ -24,7 +24,7 @@ pub use nalgebra;
 pub use domain::{Boundary, Domain};
 pub use eos::IdealGas;
 pub use error::{Error, Quantity, Result};
-pub use integrate::{Integrator, RunConfig, Simulation, StepInfo};
+pub use integrate::{Integrator, RunConfig, Simulation, StepInfo, Timings};
 pub use particles::Particles;
 pub use real::Real;
 pub use scheme::{Derivatives, ForceScheme, Gsph, Order, StandardSph};

@@ -103,6 +103,7 @@ pub struct Neighbours<T: Real, const D: usize> {
     origin: SVector<T, D>,
     inv_cell: T,
     reverse: Vec<u32>,
+    cursor: Vec<usize>,
     generation: u64,
     reverse_generation: u64,
 }
@@ -132,6 +133,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             origin: SVector::zeros(),
             inv_cell: T::one(),
             reverse: Vec::new(),
+            cursor: Vec::new(),
             generation: 1,
             reverse_generation: 0,
         }
@@ -343,36 +345,42 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
 
     /// Computes, for every flat entry i → (j, image 0), the flat index of the entry j → (i, 0)
     /// ([`NO_REVERSE`] for image entries or when j does not list i). Call after a symmetric
-    /// build; O(total · log k) by binary search in the sorted lists.
+    /// build. One sequential merge over the sorted lists, O(total): particles are visited in
+    /// index order, so the entries i → j with i < j meet j's list in its own (ascending)
+    /// order, and a cursor per particle finds each reverse without a search.
     pub fn compute_reverse(&mut self) {
         self.reverse_generation = self.generation;
         let total = self.entries.len();
+        self.reverse.clear();
         self.reverse.resize(total, NO_REVERSE);
-        let (offsets, entries) = (&self.offsets, &self.entries);
+        let (offsets, entries, rev) = (&self.offsets, &self.entries, &mut self.reverse);
         let n = offsets.len() - 1;
-        // Split the reverse array by particle for a parallel fill.
-        let mut slices: Vec<&mut [u32]> = Vec::with_capacity(n);
-        let mut rest: &mut [u32] = &mut self.reverse;
+        // cursor[j]: the next entry of j's list not yet matched or passed.
+        let cursor = &mut self.cursor;
+        cursor.clear();
+        cursor.extend_from_slice(&offsets[..n]);
         for i in 0..n {
-            let (a, b) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
-            slices.push(a);
-            rest = b;
-        }
-        slices.into_par_iter().enumerate().for_each(|(i, rev)| {
-            let list = &entries[offsets[i]..offsets[i + 1]];
-            for (k, &e) in list.iter().enumerate() {
-                let (j, img) = unpack(e);
-                rev[k] = NO_REVERSE;
+            for k in offsets[i]..offsets[i + 1] {
+                let (j, img) = unpack(entries[k]);
                 if img != 0 {
                     // Real neighbours come first in sorted lists.
                     break;
                 }
-                let other = &entries[offsets[j]..offsets[j + 1]];
-                if let Ok(pos) = other.binary_search(&pack(i, 0)) {
-                    rev[k] = (offsets[j] + pos) as u32;
+                if j < i {
+                    continue; // matched (or not) from j's side
+                }
+                let (end, c) = (offsets[j + 1], &mut cursor[j]);
+                // Skip j's entries of lower-index particles that do not list j.
+                while *c < end && entries[*c] < pack(i, 0) {
+                    *c += 1;
+                }
+                if *c < end && entries[*c] == pack(i, 0) {
+                    rev[k] = *c as u32;
+                    rev[*c] = k as u32;
+                    *c += 1;
                 }
             }
-        });
+        }
     }
 
     /// The reverse entries, or an empty slice when [`Neighbours::compute_reverse`] was not
