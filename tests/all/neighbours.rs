@@ -25,6 +25,30 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
     let mut nb = Neighbours::new();
     nb.build(&domain, &x, &h, kappa, reach).unwrap();
     let reference = brute_force(&domain, &x, &h, kappa, reach);
+    if reach == Reach::Symmetric {
+        // The reverse index: entry i → (j, 0) points at j → (i, 0), an involution; image
+        // entries have none.
+        nb.compute_reverse();
+        let rev = nb.reverse();
+        for i in 0..n {
+            for (k, &e) in nb.of(i).iter().enumerate() {
+                let flat = nb.offset(i) + k;
+                let (j, img) = unpack(e);
+                let r = rev[flat];
+                if img != 0 {
+                    if r != gsph::neighbours::NO_REVERSE {
+                        return TestResult::error("image entry with a reverse");
+                    }
+                    continue;
+                }
+                let r = r as usize;
+                let back = nb.of(j).get(r.wrapping_sub(nb.offset(j))).copied();
+                if back.map(unpack) != Some((i, 0)) || rev[r] as usize != flat {
+                    return TestResult::error(format!("reverse of {i} -> {j} is wrong"));
+                }
+            }
+        }
+    }
     for i in 0..n {
         let mut got: Vec<(usize, usize)> = nb.of(i).iter().map(|&e| unpack(e)).collect();
         got.sort();
