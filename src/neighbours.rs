@@ -14,8 +14,8 @@
 //!   so both members of a pair see each other).
 //!
 //! The lists are flat (CSR: `offsets`, `entries`), reused between builds, built in parallel and
-//! in an order that does not depend on the number of threads; in symmetric lists each particle's
-//! entries are sorted (real neighbours first, by index). For symmetric lists, [`Neighbours::reverse`] gives for each
+//! in an order that does not depend on the number of threads: each particle's entries are
+//! ascending in grid slot (cell by cell). For symmetric lists, [`Neighbours::reverse`] gives for each
 //! real-neighbour entry i → j the position of j → i, so that a pair loop can compute each pair
 //! once.
 
@@ -98,7 +98,10 @@ pub struct Neighbours<T: Real, const D: usize> {
     cell_start: Vec<u32>,
     sorted: Vec<(u32, SVector<T, D>, T)>,
     chunks: Vec<Vec<u32>>,
+    chunk_slots: Vec<Vec<u32>>,
     chunk_counts: Vec<Vec<u32>>,
+    /// Symmetric builds: the grid slot (position in `sorted`) of every entry's point.
+    entry_slot: Vec<u32>,
     dims: [usize; D],
     origin: SVector<T, D>,
     inv_cell: T,
@@ -128,7 +131,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             cell_start: Vec::new(),
             sorted: Vec::new(),
             chunks: Vec::new(),
+            chunk_slots: Vec::new(),
             chunk_counts: Vec::new(),
+            entry_slot: Vec::new(),
             dims: [0; D],
             origin: SVector::zeros(),
             inv_cell: T::one(),
@@ -291,7 +296,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         const CHUNK: usize = 256;
         let nchunks = n.div_ceil(CHUNK);
         self.chunks.resize_with(nchunks, Vec::new);
+        self.chunk_slots.resize_with(nchunks, Vec::new);
         self.chunk_counts.resize_with(nchunks, Vec::new);
+        let symmetric = reach == Reach::Symmetric;
         let grid = GridView {
             sorted: &self.sorted,
             cell_start: &self.cell_start,
@@ -301,20 +308,21 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         };
         self.chunks
             .par_iter_mut()
+            .zip(self.chunk_slots.par_iter_mut())
             .zip(self.chunk_counts.par_iter_mut())
             .enumerate()
-            .for_each(|(c, (buf, counts))| {
+            .for_each(|(c, ((buf, slots), counts))| {
                 buf.clear();
+                slots.clear();
                 counts.clear();
                 let start = c * CHUNK;
                 let end = (start + CHUNK).min(n);
                 for i in start..end {
                     let before = buf.len();
-                    grid.query(i, &x[i], h[i], kappa, reach, buf);
-                    // Symmetric lists are sorted (real neighbours first, by index) for
-                    // `compute_reverse`.
-                    if reach == Reach::Symmetric {
-                        buf[before..].sort_unstable();
+                    if symmetric {
+                        grid.query::<true>(i, &x[i], h[i], kappa, reach, buf, slots);
+                    } else {
+                        grid.query::<false>(i, &x[i], h[i], kappa, reach, buf, slots);
                     }
                     counts.push((buf.len() - before) as u32);
                 }
@@ -333,6 +341,12 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         for buf in &self.chunks[..nchunks] {
             self.entries.extend_from_slice(buf);
         }
+        self.entry_slot.clear();
+        if symmetric {
+            for slots in &self.chunk_slots[..nchunks] {
+                self.entry_slot.extend_from_slice(slots);
+            }
+        }
         Ok(())
     }
 
@@ -345,36 +359,49 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
 
     /// Computes, for every flat entry i → (j, image 0), the flat index of the entry j → (i, 0)
     /// ([`NO_REVERSE`] for image entries or when j does not list i). Call after a symmetric
-    /// build. One sequential merge over the sorted lists, O(total): particles are visited in
-    /// index order, so the entries i → j with i < j meet j's list in its own (ascending)
-    /// order, and a cursor per particle finds each reverse without a search.
+    /// build (otherwise every entry gets [`NO_REVERSE`]).
+    ///
+    /// One sequential merge, O(total), no search: each list is ascending in grid slot (the
+    /// position of the neighbour's point in the cell-sorted grid array), because the query
+    /// visits the cells in increasing cell index. Visiting the real particles in slot order,
+    /// the entries i → j with slot(i) < slot(j) meet j's list in its own order, and a cursor per
+    /// particle finds each reverse.
     pub fn compute_reverse(&mut self) {
         self.reverse_generation = self.generation;
         let total = self.entries.len();
         self.reverse.clear();
         self.reverse.resize(total, NO_REVERSE);
-        let (offsets, entries, rev) = (&self.offsets, &self.entries, &mut self.reverse);
+        if self.entry_slot.len() != total {
+            return;
+        }
+        let (offsets, entries, slot, rev) = (
+            &self.offsets,
+            &self.entries,
+            &self.entry_slot,
+            &mut self.reverse,
+        );
         let n = offsets.len() - 1;
         // cursor[j]: the next entry of j's list not yet matched or passed.
         let cursor = &mut self.cursor;
         cursor.clear();
         cursor.extend_from_slice(&offsets[..n]);
-        for i in 0..n {
+        for (s, &(point, _, _)) in self.sorted.iter().enumerate() {
+            let (i, img) = unpack(point);
+            if img != 0 {
+                continue;
+            }
+            let s = s as u32;
             for k in offsets[i]..offsets[i + 1] {
                 let (j, img) = unpack(entries[k]);
-                if img != 0 {
-                    // Real neighbours come first in sorted lists.
-                    break;
-                }
-                if j < i {
-                    continue; // matched (or not) from j's side
+                if img != 0 || slot[k] < s {
+                    continue; // an image, or matched (or not) from j's side
                 }
                 let (end, c) = (offsets[j + 1], &mut cursor[j]);
-                // Skip j's entries of lower-index particles that do not list j.
-                while *c < end && entries[*c] < pack(i, 0) {
+                // Skip j's entries of points before i that do not list j.
+                while *c < end && slot[*c] < s {
                     *c += 1;
                 }
-                if *c < end && entries[*c] == pack(i, 0) {
+                if *c < end && slot[*c] == s {
                     rev[k] = *c as u32;
                     rev[*c] = k as u32;
                     *c += 1;
@@ -478,7 +505,7 @@ fn cell_index<T: Real, const D: usize>(
 
 impl<T: Real, const D: usize> GridView<'_, T, D> {
     #[inline]
-    fn query(
+    fn query<const SLOTS: bool>(
         &self,
         i: usize,
         xi: &SVector<T, D>,
@@ -486,6 +513,7 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
         kappa: T,
         reach: Reach,
         out: &mut Vec<u32>,
+        slots: &mut Vec<u32>,
     ) {
         let c = cell_coord(xi, &self.origin, self.inv_cell, &self.dims);
         let self_entry = pack(i, 0);
@@ -518,7 +546,7 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
                 self.cell_start[idx] as usize,
                 self.cell_start[idx + 1] as usize,
             );
-            for &(entry, ref p, hj) in &self.sorted[s..e] {
+            for (k, &(entry, ref p, hj)) in self.sorted[s..e].iter().enumerate() {
                 if entry == self_entry {
                     continue;
                 }
@@ -532,6 +560,9 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
                 };
                 if r2 < lim {
                     out.push(entry);
+                    if SLOTS {
+                        slots.push((s + k) as u32);
+                    }
                 }
             }
         }

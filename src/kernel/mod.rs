@@ -87,8 +87,13 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
     /// ∂W/∂r = σ_D f'(q) / h^(D+1).
     #[inline]
     fn dw_dr<const D: usize>(&self, r: T, h: T) -> T {
+        self.dw_dr_inv_h::<D>(r, T::one() / h)
+    }
+
+    /// [`Kernel::dw_dr`] from `1/h`, for loops that compute `1/h` once per particle.
+    #[inline]
+    fn dw_dr_inv_h<const D: usize>(&self, r: T, hinv: T) -> T {
         const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
-        let hinv = T::one() / h;
         self.sigma(D) * pow_d::<T, D>(hinv) * hinv * self.df(r * hinv, D)
     }
 

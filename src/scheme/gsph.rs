@@ -25,7 +25,7 @@
 //! constraints zero the velocity slopes when their signs differ and drop the pair to first order
 //! when its approach speed exceeds a fraction of min(c_i, c_j).
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
 use super::gradients::{Gradients, Wanted};
@@ -124,9 +124,30 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
 #[derive(Clone, Debug, Default)]
 pub struct GsphWorkspace<T: Real, const D: usize> {
     pub gradients: Gradients<T, D>,
-    /// Per-entry pair results (P* B, P* B u*) of the force loop, so that a pair listed from
-    /// both sides is solved once.
+    /// Per-entry pair results (P* B / r, P* B u*) of the force loop, so that a pair listed
+    /// from both sides is solved once.
     pub pairs: Vec<(T, T)>,
+    /// The per-particle inputs of the force loop, packed.
+    pub packed: Vec<Packed<T, D>>,
+}
+
+/// What the force loop reads of a particle, in one record: a neighbour costs two or three
+/// cache lines instead of one per field (measured: the loop is bound by these loads).
+#[derive(Clone, Copy, Debug)]
+pub struct Packed<T: Real, const D: usize> {
+    pub x: SVector<T, D>,
+    pub v: SVector<T, D>,
+    pub grad_rho: SVector<T, D>,
+    pub grad_p: SVector<T, D>,
+    pub grad_v: SMatrix<T, D, D>,
+    pub m: T,
+    pub h: T,
+    /// 1/(σ h), σ the force-kernel scale.
+    pub inv_h: T,
+    pub rho: T,
+    pub inv_rho: T,
+    pub p: T,
+    pub c: T,
 }
 
 /// A reconstructed pair state: slope-limited and traced value, or the particle value when that
@@ -225,15 +246,6 @@ where
         ws: &mut Self::Workspace,
         out: &mut Derivatives<T, D>,
     ) -> Result<()> {
-        let (x, v, m, rho, p, c, h) = (
-            &particles.x,
-            &particles.v,
-            &particles.m,
-            &particles.rho,
-            &particles.p,
-            &particles.c,
-            &particles.h,
-        );
         let images = nb.images();
         let gamma = ctx.eos.gamma();
         let dt = ctx.dt;
@@ -244,15 +256,40 @@ where
         let GsphWorkspace {
             gradients: g,
             pairs,
+            packed,
         } = ws;
-        if ForceScheme::<T, D>::needs_gradients(self) && g.rho.len() != particles.len() {
+        let with_gradients = ForceScheme::<T, D>::needs_gradients(self);
+        if with_gradients && g.rho.len() != particles.len() {
             return Err(Error::InvalidParameter {
                 name: "workspace",
                 value: g.rho.len() as f64,
                 reason: "the force phase needs the gradient phase first",
             });
         }
-        let g = &*g;
+        let pt = particles;
+        packed.clear();
+        packed.extend((0..pt.len()).map(|k| {
+            let (grad_rho, grad_p, grad_v) = if with_gradients {
+                (g.rho[k], g.p[k], g.v[k])
+            } else {
+                (SVector::zeros(), SVector::zeros(), SMatrix::zeros())
+            };
+            Packed {
+                x: pt.x[k],
+                v: pt.v[k],
+                grad_rho,
+                grad_p,
+                grad_v,
+                m: pt.m[k],
+                h: pt.h[k],
+                inv_h: T::one() / (pt.h[k] * scale),
+                rho: pt.rho[k],
+                inv_rho: T::one() / pt.rho[k],
+                p: pt.p[k],
+                c: pt.c[k],
+            }
+        }));
+        let pk = &*packed;
         let shock = self.i02_constraints.map(T::c);
         let (kernel, interp, solver, limiter) =
             (&self.kernel, &self.interpolant, &self.solver, &self.limiter);
@@ -263,25 +300,27 @@ where
             img != 0 || rev.is_empty() || rev[flat] == crate::neighbours::NO_REVERSE || j > i
         };
 
-        // The pair term of (i, entry): (P* B, P* B u*) with B = V²(h_i) W'(σh_i) + V²(h_j) W'(σh_j),
-        // or None when the kernels vanish.
+        // The pair term of (i, entry): (P* B / r, P* B u*) with
+        // B = V²(h_i) W'(σh_i) + V²(h_j) W'(σh_j), or None when the kernels vanish.
         let pair = |i: usize, entry: u32| -> Result<Option<(T, T)>> {
             let (j, img) = unpack(entry);
             let im = &images[img];
-            let xij = x[i] - im.point(&x[j]);
+            let (a, b) = (&pk[i], &pk[j]);
+            let xij = a.x - im.point(&b.x);
             let r = xij.norm();
             if r <= T::zero() {
                 return Ok(None);
             }
-            let dwi = kernel.dw_dr::<D>(r, h[i] * scale);
-            let dwj = kernel.dw_dr::<D>(r, h[j] * scale);
+            let dwi = kernel.dw_dr_inv_h::<D>(r, a.inv_h);
+            let dwj = kernel.dw_dr_inv_h::<D>(r, b.inv_h);
             if dwi == T::zero() && dwj == T::zero() {
                 return Ok(None);
             }
-            let e = xij / r;
-            let (vol_i, vol_j) = (T::one() / rho[i], T::one() / rho[j]);
+            let inv_r = T::one() / r;
+            let e = xij * inv_r;
+            let (vol_i, vol_j) = (a.inv_rho, b.inv_rho);
             let (grho_i, grho_j) = if slopes || second {
-                (g.rho[i].dot(&e), im.vector(&g.rho[j]).dot(&e))
+                (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
             } else {
                 (T::zero(), T::zero())
             };
@@ -292,42 +331,45 @@ where
                 dv_j: -grho_j * vol_j * vol_j,
                 r,
             };
-            let vols = interp.volumes(&line, h[i], h[j]);
-            let u_r = v[i].dot(&e);
-            let u_l = im.vector(&v[j]).dot(&e);
+            let vols = interp.volumes(&line, a.h, b.h);
+            let u_r = a.v.dot(&e);
+            let u_l = im.vector(&b.v).dot(&e);
             let (mut left, mut right) = (
                 State {
-                    rho: rho[j],
-                    p: p[j],
+                    rho: b.rho,
+                    p: b.p,
                     u: u_l,
                 },
                 State {
-                    rho: rho[i],
-                    p: p[i],
+                    rho: a.rho,
+                    p: a.p,
                     u: u_r,
                 },
             );
             let first_only = match shock {
-                Some(f) => u_l - u_r > f * c[i].min(c[j]),
+                Some(f) => u_l - u_r > f * a.c.min(b.c),
                 None => false,
             };
             if second && !first_only {
-                let tau_i = (c[i] * dt).min(r);
-                let tau_j = (c[j] * dt).min(r);
+                let tau_i = (a.c * dt).min(r);
+                let tau_j = (b.c * dt).min(r);
                 let off_r = vols.s_star - half * r + half * tau_i;
                 let off_l = vols.s_star + half * r - half * tau_j;
                 let lim = |dq: T, gi: T, gj: T| {
-                    (limiter.limit(dq, gi * r) / r, limiter.limit(dq, gj * r) / r)
+                    (
+                        limiter.limit(dq, gi * r) * inv_r,
+                        limiter.limit(dq, gj * r) * inv_r,
+                    )
                 };
-                let (si, sj) = lim(rho[i] - rho[j], grho_i, grho_j);
-                right.rho = traced(rho[i], si, off_r, true);
-                left.rho = traced(rho[j], sj, off_l, true);
-                let (gpi, gpj) = (g.p[i].dot(&e), im.vector(&g.p[j]).dot(&e));
-                let (si, sj) = lim(p[i] - p[j], gpi, gpj);
-                right.p = traced(p[i], si, off_r, true);
-                left.p = traced(p[j], sj, off_l, true);
-                let gui = e.dot(&(g.v[i] * e));
-                let guj = e.dot(&(im.tensor(&g.v[j]) * e));
+                let (si, sj) = lim(a.rho - b.rho, grho_i, grho_j);
+                right.rho = traced(a.rho, si, off_r, true);
+                left.rho = traced(b.rho, sj, off_l, true);
+                let (gpi, gpj) = (a.grad_p.dot(&e), im.vector(&b.grad_p).dot(&e));
+                let (si, sj) = lim(a.p - b.p, gpi, gpj);
+                right.p = traced(a.p, si, off_r, true);
+                left.p = traced(b.p, sj, off_l, true);
+                let gui = e.dot(&(a.grad_v * e));
+                let guj = e.dot(&(im.tensor(&b.grad_v) * e));
                 let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
                 if shock.is_some() && si * sj < T::zero() {
                     si = T::zero();
@@ -345,7 +387,7 @@ where
                     when: None,
                 })?;
             let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
-            Ok(Some((f, f * star.u)))
+            Ok(Some((f * inv_r, f * star.u)))
         };
 
         // Pass 1: the pairs each particle owns.
@@ -374,22 +416,22 @@ where
                 for (k, &entry) in nb.of(i).iter().enumerate() {
                     let (j, img) = unpack(entry);
                     let flat = base + k;
-                    let (f, fu) = if owned(i, j, img, flat) {
+                    let (f_r, fu) = if owned(i, j, img, flat) {
                         pairs[flat]
                     } else {
-                        let (f, fu) = pairs[rev[flat] as usize];
-                        (f, -fu)
+                        let (f_r, fu) = pairs[rev[flat] as usize];
+                        (f_r, -fu)
                     };
-                    if f == T::zero() {
+                    if f_r == T::zero() {
                         continue;
                     }
-                    let xij = x[i] - images[img].point(&x[j]);
-                    let r = xij.norm();
-                    acc -= xij * (m[j] * f / r);
-                    work -= m[j] * fu;
+                    let b = &pk[j];
+                    let xij = pk[i].x - images[img].point(&b.x);
+                    acc -= xij * (b.m * f_r);
+                    work -= b.m * fu;
                 }
                 *ai = acc;
-                let v_half = v[i] + acc * (half * dt);
+                let v_half = pk[i].v + acc * (half * dt);
                 *dui = work - acc.dot(&v_half);
             });
         Ok(())
