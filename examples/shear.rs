@@ -232,7 +232,8 @@ fn real_main() -> Result<(), String> {
             .collect();
         println!("µs per particle-step by phase (wall clock): {}", text.join(", "));
         println!(
-            "mean neighbours: density (gather list, with the 1.3 search margin) {:.1}, force {:.1}",
+            "mean neighbours: density (gather list, with the {} search margin) {:.1}, force {:.1}",
+            gsph::density::MARGIN,
             report.neighbours.0, report.neighbours.1
         );
     }

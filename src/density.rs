@@ -44,9 +44,15 @@ impl HMode {
     }
 }
 
-/// Search margin: the gather list is built with this factor on h so that h can grow a little
-/// inside one build.
-const MARGIN: f64 = 1.3;
+/// Search margin: the gather list is built with this factor on h so that h can grow inside
+/// one build. 1.1 keeps the list short (2-D lattice at 3 h × 1.1: 69 entries, against 107 at
+/// 1.3); h changes by far less per step. A particle whose h would leave the list is clamped and
+/// the lists are rebuilt with [`RETRY_MARGIN`] around the clamped h, so a run can still start
+/// from smoothing lengths far off (up to 1.1 · 1.5⁷ ≈ 19× too small in one call).
+pub const MARGIN: f64 = 1.1;
+
+/// Search margin of the rebuilds after a clamp (see [`MARGIN`]).
+pub const RETRY_MARGIN: f64 = 1.5;
 
 /// Computes ρ, P and c of every particle (and h in adaptive mode). Reuses `nb` for the gather
 /// lists.
@@ -103,10 +109,10 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
                     reason: "must be finite and positive",
                 });
             }
-            let margin = T::c(MARGIN);
             // A few rounds: a particle whose h wants to leave the searched range is clamped and
             // the lists are rebuilt around the larger h.
             for round in 0..8 {
+                let margin = T::c(if round == 0 { MARGIN } else { RETRY_MARGIN });
                 nb.build(
                     domain,
                     &particles.x,

@@ -3,7 +3,7 @@
 //!
 //! Groups (throughput = particles, so criterion reports particles per second):
 //! - `phases/neighbours/n{N}`: `Neighbours::build`, the density's gather build (Gaussian: reach
-//!   3·1.3 h, the 1.3 search margin of `compute_density`; M4: 2·1.3 h) and the force loop's
+//!   3·1.1 h, the 1.1 search margin `gsph::density::MARGIN`; M4: 2·1.1 h) and the force loop's
 //!   symmetric build (I02: 3√2 h; CW03: 3 h; M4: 2 h);
 //! - `phases/density/n{N}`: `compute_density` with the scheme's adaptive h (its gather build
 //!   included), from converged h as in a running simulation; `fixed-h` is one build + one sum;
@@ -195,12 +195,13 @@ fn prepare<T: Real>(kind: Kind, nx: usize) -> Prepared<T> {
         Kind::M4 => format!("force list (2 h) {:.1}", sym(2.0)),
     };
     println!(
-        "phases: shear nx = {nx} (N = {}), {} {}: density gather list ({}·1.3 h) {:.1} entries, \
+        "phases: shear nx = {nx} (N = {}), {} {}: density gather list ({}·{} h) {:.1} entries, \
          {:.1} within the support {} h; {force}",
         p.particles.len(),
         kind.label(),
         T::NAME,
         s,
+        gsph::density::MARGIN,
         p.gather.mean_count(),
         mean_within(&p.gather, &p.particles, s),
         s
@@ -458,8 +459,8 @@ fn bench_neighbours<T: Real, M: Measurement>(
     let builds = [
         (
             Kind::Gauss,
-            "gaussian-gather-3x1.3h",
-            3.0 * 1.3,
+            "gaussian-gather-3x1.1h",
+            3.0 * gsph::density::MARGIN,
             Reach::Gather,
         ),
         (
@@ -469,7 +470,7 @@ fn bench_neighbours<T: Real, M: Measurement>(
             Reach::Symmetric,
         ),
         (Kind::Gauss, "cw03-symmetric-3h", 3.0, Reach::Symmetric),
-        (Kind::M4, "m4-gather-2x1.3h", 2.0 * 1.3, Reach::Gather),
+        (Kind::M4, "m4-gather-2x1.1h", 2.0 * gsph::density::MARGIN, Reach::Gather),
         (Kind::M4, "m4-symmetric-2h", 2.0, Reach::Symmetric),
     ];
     for (kind, label, kappa, reach) in builds {
