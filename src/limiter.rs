@@ -120,14 +120,12 @@ impl<T: Real> Limiter<T> for Minmod {
     }
     #[inline]
     fn limit(&self, dq: T, dq_k: T) -> T {
+        // Written with selects, not branches: the signs in a pair loop are data, and a
+        // mispredicted branch costs more than both sides.
         let zero = T::zero();
-        if dq > zero && dq_k > zero {
-            dq.min(dq_k)
-        } else if dq < zero && dq_k < zero {
-            dq.max(dq_k)
-        } else {
-            zero
-        }
+        let agree = ((dq > zero) & (dq_k > zero)) | ((dq < zero) & (dq_k < zero));
+        let smaller = if dq.abs() < dq_k.abs() { dq } else { dq_k };
+        if agree { smaller } else { zero }
     }
 }
 
