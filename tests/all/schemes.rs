@@ -386,3 +386,36 @@ fn steps_independent_of_thread_count() {
         );
     });
 }
+
+/// The phase timings account for the steps: every phase that runs is counted, none is
+/// negative, and together they equal the time spent in `advance` (measured around it), up to
+/// the clock reads themselves.
+#[test]
+fn phase_timings_add_up_to_the_steps() {
+    let (domain, eos, p) = random_box::<2>(5, 30, 0.3, 1.5);
+    let s = Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
+    let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
+    let start = std::time::Instant::now();
+    for _ in 0..3 {
+        sim.advance(f64::INFINITY).unwrap();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let t = sim.timings();
+    for (name, v) in [
+        ("density", t.density),
+        ("gradients", t.gradients),
+        ("force_build", t.force_build),
+        ("time_step", t.time_step),
+        ("forces", t.forces),
+    ] {
+        assert!(v > 0.0, "{name} not timed: {v}");
+    }
+    assert!(t.update >= 0.0);
+    assert!(
+        t.total() <= wall && t.total() >= 0.9 * wall,
+        "phases {} s against {wall} s in advance",
+        t.total()
+    );
+    sim.reset_timings();
+    assert_eq!(sim.timings().total(), 0.0);
+}
