@@ -19,6 +19,18 @@ pub struct Gradients<T: Real, const D: usize> {
     pub rho: Vec<SVector<T, D>>,
     pub p: Vec<SVector<T, D>>,
     pub v: Vec<SMatrix<T, D, D>>,
+    /// What the loop reads of a neighbour, packed (one cache line instead of five).
+    packed: Vec<Neighbour<T, D>>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Neighbour<T: Real, const D: usize> {
+    x: SVector<T, D>,
+    v: SVector<T, D>,
+    m: T,
+    /// m/ρ.
+    vol: T,
+    p: T,
 }
 
 /// Which gradients to compute.
@@ -42,14 +54,16 @@ impl<T: Real, const D: usize> Gradients<T, D> {
         self.rho.resize(n, SVector::zeros());
         self.p.resize(n, SVector::zeros());
         self.v.resize(n, SMatrix::zeros());
-        let (x, v, m, rho, p, h) = (
-            &particles.x,
-            &particles.v,
-            &particles.m,
-            &particles.rho,
-            &particles.p,
-            &particles.h,
-        );
+        let pt = particles;
+        self.packed.clear();
+        self.packed.extend((0..n).map(|k| Neighbour {
+            x: pt.x[k],
+            v: pt.v[k],
+            m: pt.m[k],
+            vol: pt.m[k] / pt.rho[k],
+            p: pt.p[k],
+        }));
+        let (pk, h) = (&self.packed, &pt.h);
         let images = nb.images();
         self.rho
             .par_iter_mut()
@@ -60,28 +74,30 @@ impl<T: Real, const D: usize> Gradients<T, D> {
                 let mut sr = SVector::<T, D>::zeros();
                 let mut sp = SVector::<T, D>::zeros();
                 let mut sv = SMatrix::<T, D, D>::zeros();
+                let a = &pk[i];
+                let inv_h = T::one() / h[i];
                 for &e in nb.of(i) {
                     let (j, img) = unpack(e);
                     let im = &images[img];
-                    let xij = x[i] - im.point(&x[j]);
+                    let b = &pk[j];
+                    let xij = a.x - im.point(&b.x);
                     let r = xij.norm();
                     if r <= T::zero() {
                         continue;
                     }
-                    let dw = kernel.dw_dr::<D>(r, h[i]);
+                    let dw = kernel.dw_dr_inv_h::<D>(r, inv_h);
                     if dw == T::zero() {
                         continue;
                     }
                     let g = xij * (dw / r);
                     if wanted.rho {
-                        sr += g * m[j];
+                        sr += g * b.m;
                     }
-                    let vol = m[j] / rho[j];
                     if wanted.p {
-                        sp += g * (vol * (p[j] - p[i]));
+                        sp += g * (b.vol * (b.p - a.p));
                     }
                     if wanted.v {
-                        let dv = (im.vector(&v[j]) - v[i]) * vol;
+                        let dv = (im.vector(&b.v) - a.v) * b.vol;
                         sv += dv * g.transpose();
                     }
                 }
