@@ -141,18 +141,14 @@ pub fn courant_step<T: Real, const D: usize>(
                 let (j, img) = unpack(e);
                 let im = &images[img];
                 let xij = x[i] - im.point(&x[j]);
-                // s = c_i + c_j − 3 min(w, 0), w = v_ij·x_ij / r: only approaching pairs
-                // (v_ij·x_ij < 0) need r.
-                let dot = (v[i] - im.vector(&v[j])).dot(&xij);
-                let s = if dot < T::zero() {
-                    let r = xij.norm();
-                    if r <= T::zero() {
-                        continue;
-                    }
-                    c[i] + c[j] - three * (dot / r)
-                } else {
-                    c[i] + c[j]
-                };
+                let r = xij.norm();
+                if r <= T::zero() {
+                    continue;
+                }
+                // s = c_i + c_j − 3 min(w, 0), w = v_ij·x_ij / r, without a branch on the sign
+                // (a data-dependent branch here is mispredicted half the time).
+                let w = (v[i] - im.vector(&v[j])).dot(&xij) / r;
+                let s = c[i] + c[j] - three * w.min(T::zero());
                 vsig = vsig.max(s);
             }
             courant * h[i] / vsig
