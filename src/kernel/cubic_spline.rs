@@ -36,42 +36,32 @@ impl<T: Real> Kernel<T> for CubicSpline {
             _ => panic!("CubicSpline::sigma: dimension {dim} not in 1..=3"),
         }
     }
+    // Both pieces are evaluated and one is selected: in a neighbour loop q is data, and
+    // branches on it are mispredicted (the outer piece vanishes beyond q = 2 through u = 0).
     #[inline]
     fn f(&self, q: T, _dim: usize) -> T {
-        if q < T::one() {
-            T::one() + q * q * (T::c(-1.5) + T::c(0.75) * q)
-        } else if q < T::c(2.0) {
-            let u = T::c(2.0) - q;
-            T::c(0.25) * u * u * u
-        } else {
-            T::zero()
-        }
+        let inner = T::one() + q * q * (T::c(-1.5) + T::c(0.75) * q);
+        let u = (T::c(2.0) - q).max(T::zero());
+        let outer = T::c(0.25) * u * u * u;
+        if q < T::one() { inner } else { outer }
     }
     #[inline]
     fn df(&self, q: T, _dim: usize) -> T {
-        if q < T::one() {
-            q * (T::c(-3.0) + T::c(2.25) * q)
-        } else if q < T::c(2.0) {
-            let u = T::c(2.0) - q;
-            T::c(-0.75) * u * u
-        } else {
-            T::zero()
-        }
+        let inner = q * (T::c(-3.0) + T::c(2.25) * q);
+        let u = (T::c(2.0) - q).max(T::zero());
+        let outer = T::c(-0.75) * u * u;
+        if q < T::one() { inner } else { outer }
     }
     #[inline]
     fn f_df(&self, q: T, _dim: usize) -> (T, T) {
-        if q < T::one() {
-            let q2 = q * q;
-            (
-                T::one() + q2 * (T::c(-1.5) + T::c(0.75) * q),
-                q * (T::c(-3.0) + T::c(2.25) * q),
-            )
-        } else if q < T::c(2.0) {
-            let u = T::c(2.0) - q;
-            let u2 = u * u;
-            (T::c(0.25) * u2 * u, T::c(-0.75) * u2)
-        } else {
-            (T::zero(), T::zero())
-        }
+        let q2 = q * q;
+        let inner = (
+            T::one() + q2 * (T::c(-1.5) + T::c(0.75) * q),
+            q * (T::c(-3.0) + T::c(2.25) * q),
+        );
+        let u = (T::c(2.0) - q).max(T::zero());
+        let u2 = u * u;
+        let outer = (T::c(0.25) * u2 * u, T::c(-0.75) * u2);
+        if q < T::one() { inner } else { outer }
     }
 }

@@ -95,6 +95,24 @@ pub struct StandardWorkspace<T: Real, const D: usize> {
     pub balsara: Vec<T>,
     /// ∂ρ/∂h of the last density phase, then 1/Ω.
     pub inv_omega: Vec<T>,
+    /// The force loop's per-particle inputs, packed in one record.
+    pub packed: Vec<SphPacked<T, D>>,
+}
+
+/// What the SPH force loop reads of a particle, in one record (one cache line in 2-D f64).
+#[derive(Clone, Copy, Debug)]
+pub struct SphPacked<T: Real, const D: usize> {
+    pub x: SVector<T, D>,
+    pub v: SVector<T, D>,
+    pub m: T,
+    /// 1/h.
+    pub inv_h: T,
+    pub rho: T,
+    pub c: T,
+    /// P/(ρ² Ω).
+    pub p_term: T,
+    /// Balsara factor (1 without the switch).
+    pub balsara: T,
 }
 
 impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K> {
@@ -194,27 +212,14 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         ws: &mut Self::Workspace,
         out: &mut Derivatives<T, D>,
     ) -> Result<()> {
-        let (x, v, m, rho, p, c, h) = (
-            &particles.x,
-            &particles.v,
-            &particles.m,
-            &particles.rho,
-            &particles.p,
-            &particles.c,
-            &particles.h,
-        );
         let images = nb.images();
         let alpha = T::c(self.viscosity.alpha);
         let beta = T::c(self.viscosity.beta);
         let half = T::c(0.5);
-        let balsara = if self.viscosity.balsara {
-            Some(&ws.balsara)
-        } else {
-            None
-        };
+        let balsara = self.viscosity.balsara;
         let kernel = &self.kernel;
         if ws.inv_omega.len() != particles.len()
-            || (balsara.is_some() && ws.balsara.len() != particles.len())
+            || (balsara && ws.balsara.len() != particles.len())
         {
             return Err(Error::InvalidParameter {
                 name: "workspace",
@@ -222,47 +227,64 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
                 reason: "the force phase needs the density (and, with Balsara, gradient) phase first",
             });
         }
-        let inv_omega = &ws.inv_omega;
+        let pt = particles;
+        ws.packed.clear();
+        ws.packed.extend((0..pt.len()).map(|k| SphPacked {
+            x: pt.x[k],
+            v: pt.v[k],
+            m: pt.m[k],
+            inv_h: T::one() / pt.h[k],
+            rho: pt.rho[k],
+            c: pt.c[k],
+            p_term: pt.p[k] / (pt.rho[k] * pt.rho[k]) * ws.inv_omega[k],
+            balsara: if balsara { ws.balsara[k] } else { T::one() },
+        }));
+        let pk = &ws.packed;
         let grad_h = self.grad_h;
         out.a
             .par_iter_mut()
             .zip(out.du.par_iter_mut())
             .enumerate()
             .for_each(|(i, (ai, dui))| {
-                let pi = p[i] / (rho[i] * rho[i]) * inv_omega[i];
+                let a = &pk[i];
+                let pi = a.p_term;
                 let mut acc = SVector::<T, D>::zeros();
                 let mut de = T::zero();
                 for &e in nb.of(i) {
                     let (j, img) = unpack(e);
                     let im = &images[img];
-                    let xij = x[i] - im.point(&x[j]);
+                    let b = &pk[j];
+                    let xij = a.x - im.point(&b.x);
                     let r = xij.norm();
                     if r <= T::zero() {
                         continue;
                     }
-                    let (dwi, dwj) = (kernel.dw_dr::<D>(r, h[i]), kernel.dw_dr::<D>(r, h[j]));
+                    let (dwi, dwj) = (
+                        kernel.dw_dr_inv_h::<D>(r, a.inv_h),
+                        kernel.dw_dr_inv_h::<D>(r, b.inv_h),
+                    );
                     if dwi == T::zero() && dwj == T::zero() {
                         continue;
                     }
                     let dwbar = half * (dwi + dwj);
                     let (dpi, dpj) = if grad_h { (dwi, dwj) } else { (dwbar, dwbar) };
-                    let vij = v[i] - im.vector(&v[j]);
-                    let w = vij.dot(&xij) / r;
-                    let visc = if w < T::zero() {
-                        let a_ij = match balsara {
-                            Some(f) => alpha * half * (f[i] + f[j]),
-                            None => alpha,
-                        };
-                        let vsig = c[i] + c[j] - beta * w;
-                        -half * a_ij * vsig * w / (half * (rho[i] + rho[j]))
+                    let vij = a.v - im.vector(&b.v);
+                    let inv_r = T::one() / r;
+                    let w = vij.dot(&xij) * inv_r;
+                    // Monaghan (1997) viscosity for approaching pairs, as a select (the sign
+                    // of w is data: a branch on it is mispredicted).
+                    let a_ij = if balsara {
+                        alpha * half * (a.balsara + b.balsara)
                     } else {
-                        T::zero()
+                        alpha
                     };
-                    let pj = p[j] / (rho[j] * rho[j]) * inv_omega[j];
+                    let w_neg = w.min(T::zero());
+                    let vsig = a.c + b.c - beta * w_neg;
+                    let visc = -half * a_ij * vsig * w_neg / (half * (a.rho + b.rho));
                     // Radial force per unit (m_j x_ij / r): ∇_i W = (dW/dr) x_ij / r.
-                    let f = m[j] * (pi * dpi + pj * dpj + visc * dwbar);
-                    acc -= xij * (f / r);
-                    de += m[j] * (pi * dpi + half * visc * dwbar) * w;
+                    let f = b.m * (pi * dpi + b.p_term * dpj + visc * dwbar);
+                    acc -= xij * (f * inv_r);
+                    de += b.m * (pi * dpi + half * visc * dwbar) * w;
                 }
                 *ai = acc;
                 *dui = de;
