@@ -222,7 +222,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
                 self.scheme.force_reach(),
                 Reach::Symmetric,
             )?;
-            self.nb_force.compute_reverse();
+            if self.scheme.uses_reverse() {
+                self.nb_force.compute_reverse();
+            }
             Ok(())
         })
     }

@@ -85,6 +85,13 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
         false
     }
 
+    /// Whether [`ForceScheme::forces`] reads [`Neighbours::reverse`] (the driver then computes
+    /// it after each force-list build). Default `true`; a scheme that never reads it saves the
+    /// pass.
+    fn uses_reverse(&self) -> bool {
+        true
+    }
+
     /// Gradient phase (over the gather lists of the density phase).
     fn gradients(
         &self,

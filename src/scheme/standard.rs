@@ -122,6 +122,10 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         format!("sph/{}", self.kernel.name())
     }
 
+    fn uses_reverse(&self) -> bool {
+        false
+    }
+
     fn integrator(&self) -> Integrator {
         self.integrator
     }
