@@ -35,6 +35,9 @@ pub enum Reach {
     Symmetric,
 }
 
+/// Cells searched per axis around a particle's cell (cells are at least half the reach wide).
+const BLOCK: usize = 5;
+
 const INDEX_BITS: u32 = 27;
 const INDEX_MASK: u32 = (1 << INDEX_BITS) - 1;
 
@@ -247,7 +250,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             lo = lo.inf(p);
             hi = hi.sup(p);
         }
-        let mut cell = radius.max(T::eps());
+        // Cells of half the reach, searched in blocks of 5^D: the searched volume is 5^D/2^D
+        // reach^D instead of 3^D (2-D: 6.25 against 9 R², for a circle of 3.14 R²).
+        let mut cell = (radius * T::c(0.5)).max(T::eps());
         // Cap the number of cells at ~4 per point (sparse open domains).
         let max_cells = 4 * self.points.len() + 64;
         loop {
@@ -520,15 +525,15 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
         let gather_r2 = (kappa * hi) * (kappa * hi);
         let k2 = kappa * kappa;
         // Iterate over the 3^D block of cells around c.
-        let blocks = 3usize.pow(D as u32);
+        let blocks = BLOCK.pow(D as u32);
         for b in 0..blocks {
             let mut bb = b;
             let mut idx = 0usize;
             let mut ok = true;
             let mut cc = [0usize; D];
             for axis in 0..D {
-                let off = (bb % 3) as isize - 1;
-                bb /= 3;
+                let off = (bb % BLOCK) as isize - (BLOCK / 2) as isize;
+                bb /= BLOCK;
                 let k = c[axis] as isize + off;
                 if k < 0 || k >= self.dims[axis] as isize {
                     ok = false;
