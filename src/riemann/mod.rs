@@ -13,7 +13,7 @@
 //!
 //! | solver | method | cost (see bench) |
 //! |---|---|---|
-//! | [`Exact`] | Newton on `f_L(P) + f_R(P) + Δu = 0`, Toro ch. 4, tol 1e-10 | 1–4 Newton steps, `powf` per rarefaction |
+//! | [`Exact`] | Newton on `f_L(P) + f_R(P) + Δu = 0`, Toro ch. 4, tol 1e-10 | weak waves: closed form or a fourth-order start, 0–2 Newton steps, series instead of `powf` for `|P/P_K − 1| ≤ 1/64`; strong waves: `powf` per rarefaction evaluation |
 //! | [`VanLeer`] | two-shock, Lagrangian Newton (van Leer 1979; I02), ≤ 6 steps, tol 1e-6 | `sqrt` only |
 //! | [`Hllc`] | HLLC contact speed and star pressure, PVRS wave speeds (Toro §10.5.2) | `sqrt` only |
 //! | [`Acoustic`] | linearised, impedance-weighted PVRS | 2 `sqrt`, 1 division |

@@ -438,6 +438,204 @@ fn exact_f32_converges_and_matches_f64() {
     qc(5000).quickcheck(prop as fn(Pair) -> TestResult);
 }
 
+/// Weak and moderate waves around the exact solver's series and fourth-order-start limits:
+/// `|P_R/P_L − 1|` log-uniform in [1e-9, 0.06] (series for `|P/P_K − 1| ≤ 1/64`), normal velocity
+/// jump `±b P_min/max(ρc)` with `b` log-uniform in [1e-9, 0.1] (the start is accepted for
+/// `ν ≲ 4.5e-3` and used up to `ν = 1/32`), arbitrary density ratio, γ ∈ [1.05, 3].
+#[derive(Clone, Debug)]
+struct SeriesPair {
+    l: State<f64>,
+    r: State<f64>,
+    gamma: f64,
+}
+
+impl Arbitrary for SeriesPair {
+    fn arbitrary(g: &mut Gen) -> Self {
+        let gamma = 1.05 + 1.95 * unit(g);
+        let sign = |g: &mut Gen| if bool::arbitrary(g) { 1.0 } else { -1.0 };
+        let (rl, rr) = (log_uniform(g, -3.0, 3.0), log_uniform(g, -3.0, 3.0));
+        let pl = log_uniform(g, -3.0, 3.0);
+        let pr = pl * (1.0 + sign(g) * log_uniform(g, -9.0, (0.06f64).log10()));
+        let imp = (gamma * pl * rl).sqrt().max((gamma * pr * rr).sqrt());
+        let du = sign(g) * log_uniform(g, -9.0, -1.0) * pl.min(pr) / imp;
+        let drift = (gamma * pl / rl).sqrt() * (2.0 * unit(g) - 1.0);
+        SeriesPair {
+            l: State {
+                rho: rl,
+                p: pl,
+                u: drift,
+            },
+            r: State {
+                rho: rr,
+                p: pr,
+                u: drift + du,
+            },
+            gamma,
+        }
+    }
+}
+
+/// Independent reference star state from the test's own `f_k`: safeguarded Newton (bisection
+/// when a step leaves the bracket) on [0, P_hi], to a bracket of a few ulps or a zero residual.
+/// Also returns the round-off amplification `κ = S/(P* f'(P*))` of `f`, with `S` the round-off
+/// scale `|f_L| + |f_R| + |Δu| + 2(c_L + c_R)/(γ−1)`.
+fn reference_star(l: &State<f64>, r: &State<f64>, g: f64) -> (f64, f64, f64) {
+    let du = r.u - l.u;
+    let f = |p: f64| {
+        let (fl, dfl) = f_k(p, l, g);
+        let (fr, dfr) = f_k(p, r, g);
+        (fl + fr + du, dfl + dfr)
+    };
+    let (mut lo, mut hi) = (0.0, l.p.max(r.p));
+    while f(hi).0 < 0.0 {
+        lo = hi;
+        hi *= 2.0;
+    }
+    let mut p = hi;
+    for _ in 0..400 {
+        let (fp, dfp) = f(p);
+        if fp == 0.0 {
+            break;
+        }
+        if fp < 0.0 {
+            lo = p
+        } else {
+            hi = p
+        }
+        if hi - lo <= 4.0 * f64::EPSILON * hi {
+            break;
+        }
+        let pn = p - fp / dfp;
+        p = if pn > lo && pn < hi {
+            pn
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    let (fl, dfl) = f_k(p, l, g);
+    let (fr, dfr) = f_k(p, r, g);
+    let scale = fl.abs() + fr.abs() + du.abs() + 2.0 * (sound(l, g) + sound(r, g)) / (g - 1.0);
+    let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
+    (p, u, scale / (p * (dfl + dfr)))
+}
+
+/// `Exact` with tolerance `tol` against the independent reference: |ΔP*| ≤ tol P* (the solver
+/// promises tol/2) and |Δu*| ≤ tol (|u_L| + |u_R| + c_L + c_R), both plus a round-off allowance
+/// of 64 ε κ (in `P*`, and times `P* f'` in `u*`); 1e-13 instead of `tol` for the closed form
+/// (two rarefactions); mirror symmetry bit for bit in f64 and f32.
+/// Returns the number of Newton steps, or `None` for vacuum generation.
+fn check_against_reference(l: &State<f64>, r: &State<f64>, g: f64, tol: f64) -> Option<u32> {
+    if is_vacuum(l, r, g) {
+        return None;
+    }
+    let solver = Exact {
+        tol,
+        ..Exact::default()
+    };
+    let (s, steps) = solver.solve_counted(l, r, g).unwrap();
+    let (p_ref, u_ref, kappa) = reference_star(l, r, g);
+    let slack = 64.0 * f64::EPSILON * kappa;
+    let dp = (s.p - p_ref).abs() / p_ref;
+    let vscale = l.u.abs() + r.u.abs() + sound(l, g) + sound(r, g);
+    let df = f_k(p_ref, l, g).1 + f_k(p_ref, r, g).1;
+    let du = (s.u - u_ref).abs();
+    assert!(
+        dp <= tol + slack && du <= tol * vscale + slack * p_ref * df,
+        "{l:?} {r:?} γ={g} tol {tol:e}: P* {} vs {p_ref} (rel {dp:e}), u* {} vs {u_ref} \
+         ({steps} steps, κ {kappa:e})",
+        s.p,
+        s.u
+    );
+    // Two rarefactions (P* ≤ P_min) are answered in closed form: exact to round-off.
+    if s.p <= l.p.min(r.p) {
+        assert!(
+            steps == 0 && dp <= 1e-13 + slack,
+            "{l:?} {r:?} γ={g}: closed form P* {} vs {p_ref} (rel {dp:e}, {steps} steps)",
+            s.p
+        );
+    }
+    let m = solver.solve(&mirror(r), &mirror(l), g).unwrap();
+    assert!(
+        m.p == s.p && m.u == -s.u,
+        "{l:?} {r:?}: {s:?} vs mirrored {m:?}"
+    );
+    let (l32, r32) = (to32(l), to32(r));
+    let a: Result<Star<f32>, _> = solver.solve(&l32, &r32, g as f32);
+    let b: Result<Star<f32>, _> = solver.solve(&mirror(&r32), &mirror(&l32), g as f32);
+    match (a, b) {
+        (Ok(a), Ok(b)) => assert!(a.p == b.p && a.u == -b.u, "f32 {l:?} {r:?}: {a:?} {b:?}"),
+        (a, b) => assert_eq!(a, b, "f32 {l:?} {r:?}"),
+    }
+    Some(steps)
+}
+
+#[test]
+fn exact_matches_independent_reference() {
+    // Every path of the exact solver (series and `powf` evaluations, closed form, fourth-order
+    // start, Newton with the quadratic stopping test) against a full-precision reference, at the
+    // default tolerance and at 1e-14.
+    let mut g = Gen::new(100);
+    for tol in [1e-10, 1e-14] {
+        let mut hist = [0usize; 3]; // 0 steps, 1 step, more
+        for _ in 0..20000 {
+            let w = SeriesPair::arbitrary(&mut g);
+            if let Some(steps) = check_against_reference(&w.l, &w.r, w.gamma, tol) {
+                hist[(steps as usize).min(2)] += 1;
+            }
+        }
+        // The generator reaches every path: zero-step answers (closed form and accepted
+        // fourth-order starts) and Newton.
+        let n: usize = hist.iter().sum();
+        assert!(
+            hist[0] > n / 5 && hist[1] + hist[2] > n / 10,
+            "tol {tol:e}: {hist:?}"
+        );
+        for _ in 0..5000 {
+            let w = WeakPair::arbitrary(&mut g);
+            check_against_reference(&w.l, &w.r, w.gamma, tol);
+            let w = Pair::arbitrary(&mut g);
+            check_against_reference(&w.l, &w.r, w.gamma, tol);
+        }
+    }
+}
+
+#[test]
+fn exact_default_agrees_with_tight_tolerance() {
+    // The default solve against the solver's own tol = 1e-14 solve: |ΔP*|/P* ≤ 10 tol
+    // (the solver promises tol/2), on series-range, weak and general random states.
+    let tight = Exact {
+        tol: 1e-14,
+        ..Exact::default()
+    };
+    let mut g = Gen::new(100);
+    let mut worst = 0.0f64;
+    for k in 0..30000 {
+        let (l, r, gm) = match k % 3 {
+            0 => {
+                let w = SeriesPair::arbitrary(&mut g);
+                (w.l, w.r, w.gamma)
+            }
+            1 => {
+                let w = WeakPair::arbitrary(&mut g);
+                (w.l, w.r, w.gamma)
+            }
+            _ => {
+                let w = Pair::arbitrary(&mut g);
+                (w.l, w.r, w.gamma)
+            }
+        };
+        if is_vacuum(&l, &r, gm) {
+            continue;
+        }
+        let a = Exact::default().solve(&l, &r, gm).unwrap();
+        let b = tight.solve(&l, &r, gm).unwrap();
+        let rel = (a.p - b.p).abs() / b.p;
+        worst = worst.max(rel);
+        assert!(rel <= 1e-9, "{l:?} {r:?} γ={gm}: {a:?} vs {b:?}");
+    }
+    println!("exact default vs tol 1e-14: worst |ΔP*|/P* {worst:e}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Vacuum, failures, bad input.
 
@@ -750,7 +948,8 @@ fn exact_iteration_counts() {
     let (mm, mx, mm32, mx32) = count(&mixed);
     println!("exact Newton steps, weak: mean {wm:.2} max {wx} (f32 mean {wm32:.2} max {wx32})");
     println!("exact Newton steps, mixed: mean {mm:.2} max {mx} (f32 mean {mm32:.2} max {mx32})");
-    assert!(wm <= 3.5 && mm <= 5.0 && wx <= 8 && mx <= 15 && wm32 <= 3.5 && mm32 <= 5.0);
+    // Measured: weak mean 0.87 (max 2), mixed 3.5 (max 11); f32 0.37 and 3.05.
+    assert!(wm <= 1.2 && mm <= 4.0 && wx <= 3 && mx <= 13 && wm32 <= 0.8 && mm32 <= 3.6);
 }
 
 // ---------------------------------------------------------------------------------------------
