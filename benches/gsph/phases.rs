@@ -9,7 +9,8 @@
 //!   included), from converged h as in a running simulation; `fixed-h` is one build + one sum;
 //! - `phases/gradients/n{N}`: `Gradients::compute` over the density's gather lists, ∇ρ only (the
 //!   cubic interpolant) and ∇ρ, ∇P, ∇v (second order);
-//! - `phases/force/n{N}`: `ForceScheme::forces` with a `Ctx` of the scheme's Courant step, every
+//! - `phases/force/n{N}`: `ForceScheme::forces` (over the force lists with their reverse index,
+//!   as in the driver) with a `Ctx` of the scheme's Courant step, every
 //!   scheme × Riemann solver × interpolant at N = 10^4, the exact/linear variants at 10^5
 //!   (all of them with `GSPH_BENCH_FULL=1`);
 //! - `phases/step/n{N}`: `Simulation::advance` on 1 and 2 threads (a 1- or 2-thread rayon pool);
@@ -361,6 +362,10 @@ impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T, 
                     Reach::Symmetric,
                 )
                 .expect("force lists");
+                // As the driver does: the pair-once loop of GSPH reads the reverse index.
+                if scheme.uses_reverse() {
+                    nb.compute_reverse();
+                }
                 let dt = scheme.time_step(&ctx, &particles, &nb, &ws);
                 let n = particles.len();
                 (particles, nb, ws, Derivatives::zeros(n), dt)
