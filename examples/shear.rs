@@ -230,11 +230,15 @@ fn real_main() -> Result<(), String> {
             .iter()
             .map(|(k, v)| format!("{k} {:.3}", v * per_ps))
             .collect();
-        println!("µs per particle-step by phase (wall clock): {}", text.join(", "));
+        println!(
+            "µs per particle-step by phase (wall clock): {}",
+            text.join(", ")
+        );
         println!(
             "mean neighbours: density (gather list, with the {} search margin) {:.1}, force {:.1}",
             gsph::density::MARGIN,
-            report.neighbours.0, report.neighbours.1
+            report.neighbours.0,
+            report.neighbours.1
         );
     }
     Ok(())

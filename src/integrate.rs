@@ -93,7 +93,12 @@ pub struct Timings {
 impl Timings {
     /// The sum of all phases.
     pub fn total(&self) -> f64 {
-        self.density + self.gradients + self.force_build + self.time_step + self.forces + self.update
+        self.density
+            + self.gradients
+            + self.force_build
+            + self.time_step
+            + self.forces
+            + self.update
     }
 }
 

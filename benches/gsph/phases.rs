@@ -475,7 +475,12 @@ fn bench_neighbours<T: Real, M: Measurement>(
             Reach::Symmetric,
         ),
         (Kind::Gauss, "cw03-symmetric-3h", 3.0, Reach::Symmetric),
-        (Kind::M4, "m4-gather-2x1.1h", 2.0 * gsph::density::MARGIN, Reach::Gather),
+        (
+            Kind::M4,
+            "m4-gather-2x1.1h",
+            2.0 * gsph::density::MARGIN,
+            Reach::Gather,
+        ),
         (Kind::M4, "m4-symmetric-2h", 2.0, Reach::Symmetric),
     ];
     for (kind, label, kappa, reach) in builds {

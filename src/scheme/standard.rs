@@ -222,8 +222,7 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         let half = T::c(0.5);
         let balsara = self.viscosity.balsara;
         let kernel = &self.kernel;
-        if ws.inv_omega.len() != particles.len()
-            || (balsara && ws.balsara.len() != particles.len())
+        if ws.inv_omega.len() != particles.len() || (balsara && ws.balsara.len() != particles.len())
         {
             return Err(Error::InvalidParameter {
                 name: "workspace",
