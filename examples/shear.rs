@@ -19,22 +19,7 @@ mod cli;
 
 use std::time::Instant;
 
-/// (CPU time, run-queue wait) summed over the threads of this process, in seconds, from
-/// Linux's /proc/self/task/*/schedstat (ns resolution); `None` elsewhere. The wait is time a
-/// runnable thread spent waiting for a core: the contention on a shared machine.
-fn task_times() -> Option<(f64, f64)> {
-    let mut cpu = 0u64;
-    let mut wait = 0u64;
-    for entry in std::fs::read_dir("/proc/self/task").ok()? {
-        let path = entry.ok()?.path().join("schedstat");
-        let text = std::fs::read_to_string(path).ok()?;
-        let mut f = text.split_whitespace();
-        cpu += f.next()?.parse::<u64>().ok()?;
-        wait += f.next()?.parse::<u64>().ok()?;
-    }
-    Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
-}
-
+use gsph::integrate::task_times;
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
 use gsph::{ForceScheme, Real, RunConfig, Simulation};
 

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{SchemeSpec, SchemeVisitor};
-use gsph::{ForceScheme, Real, RunConfig, Simulation};
+use gsph::{ForceScheme, Real, RunConfig};
 
 const HELP: &str = "\
 Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, gamma = 1.4)
@@ -53,14 +53,9 @@ impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
         let tube = ShockTube::<T, D>::sod(o.n, eta).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = tube.particles.len();
-        let mut sim = Simulation::new(
-            scheme,
-            tube.domain,
-            tube.eos,
-            tube.particles,
-            RunConfig::default(),
-        )
-        .map_err(|e| e.to_string())?;
+        let mut sim = tube
+            .simulation(scheme, RunConfig::default())
+            .map_err(|e| e.to_string())?;
         let start = Instant::now();
         let steps = sim
             .run_until(o.t_end, |_| true)

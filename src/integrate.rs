@@ -102,6 +102,23 @@ impl Timings {
     }
 }
 
+/// (CPU time, run-queue wait) in seconds, summed over the threads of this process, from Linux's
+/// `/proc/self/task/*/schedstat` (ns resolution); `None` elsewhere. The wait is time a runnable
+/// thread spent waiting for a core: the contention on a shared machine. For cost measurements
+/// (the shear example, the speed–accuracy chart) that must not count other jobs' load.
+pub fn task_times() -> Option<(f64, f64)> {
+    let mut cpu = 0u64;
+    let mut wait = 0u64;
+    for entry in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = entry.ok()?.path().join("schedstat");
+        let text = std::fs::read_to_string(path).ok()?;
+        let mut f = text.split_whitespace();
+        cpu += f.next()?.parse::<u64>().ok()?;
+        wait += f.next()?.parse::<u64>().ok()?;
+    }
+    Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
+}
+
 /// Adds the elapsed time of `f` to `slot`.
 #[inline]
 fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
@@ -328,8 +345,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     }
 
     /// The step to take now: the stable step, clipped to the end time (without leaving a sliver).
-    fn choose_dt(&self, t_end: f64) -> Result<f64> {
+    fn choose_dt(&mut self, t_end: f64) -> Result<f64> {
+        let start = std::time::Instant::now();
         let (dt, limiter) = self.next_dt();
+        self.timings.time_step += start.elapsed().as_secs_f64();
         let mut dtf = dt.to_f64();
         if !(dtf >= self.config.dt_min) {
             let index = if limiter == usize::MAX { 0 } else { limiter };
@@ -353,10 +372,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     fn try_step(&mut self, t_end: f64) -> Result<f64> {
         self.evaluated = false;
         self.prepare()?;
-        let mut slot = self.timings.time_step;
-        let dtf = timed(&mut slot, || self.choose_dt(t_end));
-        self.timings.time_step = slot;
-        let dtf = dtf?;
+        let dtf = self.choose_dt(t_end)?;
         let dt = T::c(dtf);
         self.forces(dt)?;
         let half = T::c(0.5);
@@ -403,10 +419,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             self.forces(T::zero())?;
             self.evaluated = true;
         }
-        let mut slot = self.timings.time_step;
-        let dtf = timed(&mut slot, || self.choose_dt(t_end));
-        self.timings.time_step = slot;
-        let dtf = dtf?;
+        let dtf = self.choose_dt(t_end)?;
         let dt = T::c(dtf);
         let half = T::c(0.5) * dt;
         let domain = self.domain;

@@ -320,7 +320,18 @@ fn phase_threads<T: Real>(large: bool) -> &'static [usize] {
 // ---------------------------------------------------------------------------------------------
 // Visitors registering the force and step benchmarks of one concrete scheme
 
-struct ForceBench<'s, 'g, 'c, T: Real, M: Measurement> {
+/// Which benchmark a [`Register`] adds.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    /// `ForceScheme::forces` on prepared lists and workspace.
+    Force,
+    /// `Simulation::advance`.
+    Step,
+}
+
+/// Registers the force or step benchmark of one concrete scheme.
+struct Register<'s, 'g, 'c, T: Real, M: Measurement> {
+    phase: Phase,
     g: &'g mut BenchmarkGroup<'c, M>,
     id: String,
     scenes: &'s Scenes<T>,
@@ -329,9 +340,18 @@ struct ForceBench<'s, 'g, 'c, T: Real, M: Measurement> {
     pool: &'s rayon::ThreadPool,
 }
 
-impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T, M> {
+impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for Register<'_, '_, '_, T, M> {
     type Output = ();
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S, _eta: f64) {
+        match self.phase {
+            Phase::Force => self.force(scheme),
+            Phase::Step => self.step(scheme),
+        }
+    }
+}
+
+impl<T: Real, M: Measurement> Register<'_, '_, '_, T, M> {
+    fn force<S: ForceScheme<T, 2>>(self, scheme: S) {
         let (scenes, kind, k, pool) = (self.scenes, self.kind, self.k, self.pool);
         type State<T, W> = (Particles<T, 2>, Neighbours<T, 2>, W, Derivatives<T, 2>, T);
         let mut state: Option<State<T, S::Workspace>> = None;
@@ -378,20 +398,8 @@ impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for ForceBench<'_, '_, '_, T, 
             });
         });
     }
-}
 
-struct StepBench<'s, 'g, 'c, T: Real, M: Measurement> {
-    g: &'g mut BenchmarkGroup<'c, M>,
-    id: String,
-    scenes: &'s Scenes<T>,
-    kind: Kind,
-    k: usize,
-    pool: &'s rayon::ThreadPool,
-}
-
-impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for StepBench<'_, '_, '_, T, M> {
-    type Output = ();
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, _eta: f64) {
+    fn step<S: ForceScheme<T, 2>>(self, scheme: S) {
         let (scenes, kind, k, pool) = (self.scenes, self.kind, self.k, self.pool);
         let mut scheme = Some(scheme);
         let mut sim: Option<Simulation<T, 2, S>> = None;
@@ -636,7 +644,8 @@ fn bench_force<T: Real, M: Measurement>(
             &[1]
         };
         for &t in threads {
-            s.visit::<T, 2, _>(ForceBench {
+            s.visit::<T, 2, _>(Register {
+                phase: Phase::Force,
                 g: &mut g,
                 id: format!("{}/{}/t{t}", s.label(), T::NAME),
                 scenes,
@@ -666,7 +675,8 @@ fn bench_step<T: Real, M: Measurement>(
     for &family in families {
         let s = spec(family, SolverKind::Exact, InterpKind::Linear);
         for t in [1, 2] {
-            s.visit::<T, 2, _>(StepBench {
+            s.visit::<T, 2, _>(Register {
+                phase: Phase::Step,
                 g: &mut g,
                 id: format!("{}/{}/t{t}", s.label(), T::NAME),
                 scenes,

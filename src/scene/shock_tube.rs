@@ -11,9 +11,11 @@ use nalgebra::SVector;
 use crate::domain::{Boundary, Domain};
 use crate::eos::IdealGas;
 use crate::error::{Error, Result};
+use crate::integrate::{RunConfig, Simulation};
 use crate::particles::Particles;
 use crate::real::Real;
 use crate::riemann::{ExactSolution, State};
+use crate::scheme::ForceScheme;
 
 /// A Sod tube: the box, the gas and the particles.
 pub struct ShockTube<T: Real, const D: usize> {
@@ -50,6 +52,22 @@ pub fn sod_states() -> (State<f64>, State<f64>, f64) {
 }
 
 impl<T: Real, const D: usize> ShockTube<T, D> {
+    /// A simulation of this tube with `scheme` and `config`; the particles are copied, so the
+    /// tube (and its exact solution) stays at hand for the errors.
+    pub fn simulation<S: ForceScheme<T, D>>(
+        &self,
+        scheme: S,
+        config: RunConfig,
+    ) -> Result<Simulation<T, D, S>> {
+        Simulation::new(
+            scheme,
+            self.domain,
+            self.eos,
+            self.particles.clone(),
+            config,
+        )
+    }
+
     /// Sod tube with about `n` particles in all (8/9 of them on the left); `eta` sets the initial
     /// h = η (m/ρ)^{1/D}. D must be 1 or 2.
     pub fn sod(n: usize, eta: f64) -> Result<Self> {

@@ -197,16 +197,8 @@ impl Arbitrary for WeakPair {
         let drift = (gamma * pl / rl).sqrt() * (4.0 * unit(g) - 2.0);
         let du = 0.18 * (unit(g) - 0.5) * pl.min(pr) / cmax;
         WeakPair {
-            l: State {
-                rho: rl,
-                p: pl,
-                u: drift,
-            },
-            r: State {
-                rho: rr,
-                p: pr,
-                u: drift + du,
-            },
+            l: st(rl, drift, pl),
+            r: st(rr, drift + du, pr),
             gamma,
         }
     }
@@ -460,16 +452,8 @@ impl Arbitrary for SeriesPair {
         let du = sign(g) * log_uniform(g, -9.0, -1.0) * pl.min(pr) / imp;
         let drift = (gamma * pl / rl).sqrt() * (2.0 * unit(g) - 1.0);
         SeriesPair {
-            l: State {
-                rho: rl,
-                p: pl,
-                u: drift,
-            },
-            r: State {
-                rho: rr,
-                p: pr,
-                u: drift + du,
-            },
+            l: st(rl, drift, pl),
+            r: st(rr, drift + du, pr),
             gamma,
         }
     }

@@ -333,7 +333,7 @@ fn riemann_failure_is_reported() {
         ..Exact::default()
     };
     let s = Gsph::i02(Gaussian, Linear, solver, Order::First, 1.5);
-    let mut sim = Simulation::new(s, tube.domain, tube.eos, tube.particles, no_sort()).unwrap();
+    let mut sim = tube.simulation(s, no_sort()).unwrap();
     let err = sim.run_until(0.2, |_| true).unwrap_err();
     match &err {
         Error::Riemann {

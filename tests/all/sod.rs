@@ -10,7 +10,7 @@
 
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{SchemeSpec, SchemeVisitor};
-use gsph::{ForceScheme, Real, RunConfig, Simulation};
+use gsph::{ForceScheme, Real, RunConfig};
 
 struct Sod(usize);
 
@@ -18,14 +18,7 @@ impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = (f64, Vec<(f64, f64)>);
     fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
         let tube = ShockTube::<T, 1>::sod(self.0, eta).unwrap();
-        let mut sim = Simulation::new(
-            scheme,
-            tube.domain,
-            tube.eos,
-            tube.particles,
-            RunConfig::default(),
-        )
-        .unwrap();
+        let mut sim = tube.simulation(scheme, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
         let l1 = l1_errors(&tube.exact, &sim.particles, 0.2).rho;
         let mut profile: Vec<(f64, f64)> = (0..sim.particles.len())
@@ -134,14 +127,7 @@ fn second_order_variants_beat_first_order() {
     use gsph::{Gsph, Order};
     fn run<S: ForceScheme<f64, 1>>(s: S) -> f64 {
         let tube = ShockTube::<f64, 1>::sod(300, 1.5).unwrap();
-        let mut sim = Simulation::new(
-            s,
-            tube.domain,
-            tube.eos,
-            tube.particles,
-            RunConfig::default(),
-        )
-        .unwrap();
+        let mut sim = tube.simulation(s, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
         l1_errors(&tube.exact, &sim.particles, 0.2).rho
     }

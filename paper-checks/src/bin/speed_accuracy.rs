@@ -27,9 +27,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use gsph::integrate::task_times;
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
-use gsph::{ForceScheme, Real, RunConfig, Simulation};
+use gsph::{ForceScheme, Real, RunConfig};
 use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
 
@@ -150,20 +151,6 @@ fn variants(quick: bool) -> Vec<Variant> {
 // ---------------------------------------------------------------------------------------------
 // One run
 
-/// (CPU time, run-queue wait) of this process's threads in seconds (Linux schedstat).
-fn task_times() -> Option<(f64, f64)> {
-    let mut cpu = 0u64;
-    let mut wait = 0u64;
-    for entry in std::fs::read_dir("/proc/self/task").ok()? {
-        let path = entry.ok()?.path().join("schedstat");
-        let text = std::fs::read_to_string(path).ok()?;
-        let mut f = text.split_whitespace();
-        cpu += f.next()?.parse::<u64>().ok()?;
-        wait += f.next()?.parse::<u64>().ok()?;
-    }
-    Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
-}
-
 /// Which test a run belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Test {
@@ -259,14 +246,9 @@ impl<T: Real> SchemeVisitor<T, 1> for Sod {
     fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
         let tube = ShockTube::<T, 1>::sod(self.n, eta).map_err(|e| e.to_string())?;
         let n = tube.particles.len();
-        let mut sim = Simulation::new(
-            scheme,
-            tube.domain,
-            tube.eos,
-            tube.particles,
-            RunConfig::default(),
-        )
-        .map_err(|e| e.to_string())?;
+        let mut sim = tube
+            .simulation(scheme, RunConfig::default())
+            .map_err(|e| e.to_string())?;
         let before = task_times();
         let start = Instant::now();
         let steps = sim.run_until(T_END, |_| true).map_err(|e| e.to_string())?;
