@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use crate::domain::Domain;
 use crate::eos::IdealGas;
-use crate::error::{Error, Quantity, Result};
+use crate::error::{Error, Quantity, Result, positive};
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, Reach, unpack};
 use crate::particles::Particles;
@@ -21,13 +21,36 @@ use crate::real::Real;
 /// How smoothing lengths are set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum HMode {
-    /// Keep the particles' h.
-    Fixed,
+    /// Keep the particles' h; η records the h/Δx they were made with.
+    Fixed { eta: f64 },
     /// h_i = η (m_i/ρ_i)^{1/D}, iterated to |Δh|/h ≤ `tol` within `max_iter` Newton steps.
     Adaptive { eta: f64, tol: f64, max_iter: u32 },
 }
 
 impl HMode {
+    /// η in h = η (m/ρ)^{1/D}.
+    pub fn eta(&self) -> f64 {
+        match *self {
+            HMode::Fixed { eta } | HMode::Adaptive { eta, .. } => eta,
+        }
+    }
+
+    /// η and the tolerance must be finite and positive, and at least one iteration allowed.
+    pub fn validate(&self) -> Result<()> {
+        positive("eta", self.eta())?;
+        if let HMode::Adaptive { tol, max_iter, .. } = *self {
+            positive("tol", tol)?;
+            if max_iter == 0 {
+                return Err(Error::InvalidParameter {
+                    name: "max_iter",
+                    value: 0.0,
+                    reason: "must be at least 1",
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Adaptive h with η and the default tolerance (1e-6 relative in f64, 1e-4 in f32; use
     /// [`HMode::Adaptive`] directly for another value).
     pub fn adaptive<T: Real>(eta: f64) -> Self {
@@ -78,10 +101,11 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
     mode: HMode,
     drho_dh: &mut Vec<T>,
 ) -> Result<()> {
+    mode.validate()?;
     let support = kernel.support();
     drho_dh.resize(particles.len(), T::zero());
     match mode {
-        HMode::Fixed => {
+        HMode::Fixed { .. } => {
             nb.build(domain, &particles.x, &particles.h, support, Reach::Gather)?;
             let (x, m, h) = (&particles.x, &particles.m, &particles.h);
             let nbr = &*nb;
@@ -95,20 +119,6 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
                 });
         }
         HMode::Adaptive { eta, tol, max_iter } => {
-            if !(eta.is_finite() && eta > 0.0) {
-                return Err(Error::InvalidParameter {
-                    name: "eta",
-                    value: eta,
-                    reason: "must be finite and positive",
-                });
-            }
-            if !(tol.is_finite() && tol > 0.0) {
-                return Err(Error::InvalidParameter {
-                    name: "tol",
-                    value: tol,
-                    reason: "must be finite and positive",
-                });
-            }
             // A few rounds: a particle whose h wants to leave the searched range is clamped and
             // the lists are rebuilt around the larger h.
             for round in 0..8 {

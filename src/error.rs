@@ -263,3 +263,16 @@ impl std::error::Error for Error {}
 
 /// Result with gsph's error.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// `Ok` when `value` is finite and positive, else an [`Error::InvalidParameter`] naming it.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite and positive",
+        })
+    }
+}

@@ -29,16 +29,7 @@ use crate::error::{Error, Quantity, Result};
 use crate::neighbours::{Neighbours, Reach};
 use crate::particles::{Particles, apply};
 use crate::real::Real;
-use crate::scheme::{Ctx, Derivatives, ForceScheme};
-
-/// Time integrator a scheme is written for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Integrator {
-    /// I02's single-evaluation step, energy equations with v^{n+½} (GSPH, CW03).
-    I02,
-    /// Kick–drift–kick leapfrog (standard SPH).
-    Kdk,
-}
+use crate::scheme::{Ctx, Derivatives, ForceScheme, Integrator};
 
 /// Run parameters of the driver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -159,6 +150,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         mut particles: Particles<T, D>,
         config: RunConfig,
     ) -> Result<Self> {
+        scheme.validate()?;
         domain.check(&particles)?;
         for i in 0..particles.len() {
             let (mut x, mut v) = (particles.x[i], particles.v[i]);
@@ -290,10 +282,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             eos: &self.eos,
             dt: T::zero(),
         };
-        let mut dt = self
-            .scheme
-            .time_step(&ctx, &self.particles, &self.nb_force, &self.workspace);
-        let mut limiter = usize::MAX;
+        let (mut dt, mut limiter) =
+            self.scheme
+                .time_step(&ctx, &self.particles, &self.nb_force, &self.workspace);
         let cf = T::c(self.config.force_factor);
         for (i, a) in self.derivatives.a.iter().enumerate() {
             let an = a.norm();
@@ -351,9 +342,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         self.timings.time_step += start.elapsed().as_secs_f64();
         let mut dtf = dt.to_f64();
         if !(dtf >= self.config.dt_min) {
-            let index = if limiter == usize::MAX { 0 } else { limiter };
             return Err(Error::TimeStepCollapse {
-                index,
+                index: limiter,
                 dt: dtf,
                 dt_min: self.config.dt_min,
                 when: None,

@@ -24,10 +24,10 @@ pub use nalgebra;
 pub use domain::{Boundary, Domain};
 pub use eos::IdealGas;
 pub use error::{Error, Quantity, Result};
-pub use integrate::{Integrator, RunConfig, Simulation, StepInfo, Timings};
+pub use integrate::{RunConfig, Simulation, StepInfo, Timings};
 pub use particles::Particles;
 pub use real::Real;
-pub use scheme::{Derivatives, ForceScheme, Gsph, Order, StandardSph};
+pub use scheme::{Derivatives, ForceScheme, Gsph, Integrator, Order, StandardSph};
 
 /// The README's examples, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

@@ -386,7 +386,7 @@ impl<T: Real, M: Measurement> Register<'_, '_, '_, T, M> {
                 if scheme.uses_reverse() {
                     nb.compute_reverse();
                 }
-                let dt = scheme.time_step(&ctx, &particles, &nb, &ws);
+                let (dt, _) = scheme.time_step(&ctx, &particles, &nb, &ws);
                 let n = particles.len();
                 (particles, nb, ws, Derivatives::zeros(n), dt)
             });
@@ -567,7 +567,7 @@ fn bench_density<T: Real, M: Measurement>(
             scenes,
             Kind::Gauss,
             k,
-            HMode::Fixed,
+            HMode::Fixed { eta: 1.5 },
             pool,
         );
         bench_density_kernel(

@@ -31,7 +31,7 @@ use rayon::prelude::*;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, positive};
 use crate::interpolant::{DensityInterpolant, PairLine, Point};
 use crate::kernel::Kernel;
 use crate::limiter::{Limiter, Minmod};
@@ -186,6 +186,20 @@ where
         s
     }
 
+    fn eta(&self) -> f64 {
+        self.h_mode.eta()
+    }
+
+    /// σ, the Courant number and the I02 constraint fraction finite and positive; h mode valid.
+    fn validate(&self) -> Result<()> {
+        positive("kernel_scale", self.kernel_scale)?;
+        positive("courant", self.courant)?;
+        if let Some(f) = self.i02_constraints {
+            positive("i02_constraints", f)?;
+        }
+        self.h_mode.validate()
+    }
+
     fn force_reach(&self) -> T {
         self.kernel.support() * T::c(self.kernel_scale)
     }
@@ -234,7 +248,7 @@ where
         particles: &Particles<T, D>,
         nb: &Neighbours<T, D>,
         _ws: &Self::Workspace,
-    ) -> T {
+    ) -> (T, usize) {
         courant_step(T::c(self.courant), particles, nb)
     }
 

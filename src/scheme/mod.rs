@@ -22,13 +22,21 @@ use rayon::prelude::*;
 use crate::domain::Domain;
 use crate::eos::IdealGas;
 use crate::error::Result;
-use crate::integrate::Integrator;
 use crate::neighbours::{Neighbours, unpack};
 use crate::particles::Particles;
 use crate::real::Real;
 
 pub use gsph::{Gsph, Order};
 pub use standard::{StandardSph, Viscosity};
+
+/// Time integrator a scheme is written for (the driver, [`crate::Simulation`], implements both).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// I02's single-evaluation step, energy equations with v^{n+½} (GSPH, CW03).
+    I02,
+    /// Kick–drift–kick leapfrog (standard SPH).
+    Kdk,
+}
 
 /// What the phases of a step see besides the particles.
 #[derive(Clone, Copy, Debug)]
@@ -68,6 +76,16 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
     /// A short description for output, e.g. `"gsph2/exact/linear"`.
     fn name(&self) -> String;
 
+    /// η of the scheme's kernel: the smoothing length a scene gives a particle of spacing Δx is
+    /// h = η Δx, i.e. h = η (m/ρ)^{1/D}.
+    fn eta(&self) -> f64;
+
+    /// Checks every parameter of the scheme (called by [`crate::Simulation::new`]); a value out
+    /// of its range is an [`crate::Error::InvalidParameter`] naming it.
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
     /// Reach of the force loop in units of h (kernel support times the force kernel's scale).
     fn force_reach(&self) -> T;
 
@@ -103,15 +121,15 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
         Ok(())
     }
 
-    /// The largest stable step for the current state (the driver adds the force criterion and
-    /// the end time).
+    /// The largest stable step for the current state and the particle that limits it (the
+    /// driver adds the force criterion and the end time).
     fn time_step(
         &self,
         ctx: &Ctx<'_, T, D>,
         particles: &Particles<T, D>,
         nb: &Neighbours<T, D>,
         ws: &Self::Workspace,
-    ) -> T;
+    ) -> (T, usize);
 
     /// The time integrator the scheme's equations are written for.
     fn integrator(&self) -> Integrator {
@@ -131,12 +149,13 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
 
 /// Courant step `C · min_i h_i / v_sig,i` with the signal velocity
 /// v_sig,i = max_j (c_i + c_j − 3 min(0, v_ij·e_ij)) over the force neighbours (and 2 c_i for an
-/// isolated particle). Shared by the schemes of this crate.
+/// isolated particle), and the particle i that attains the minimum (the lowest index on a tie,
+/// so the answer does not depend on the number of threads). Shared by the schemes of this crate.
 pub fn courant_step<T: Real, const D: usize>(
     courant: T,
     particles: &Particles<T, D>,
     nb: &Neighbours<T, D>,
-) -> T {
+) -> (T, usize) {
     let (x, v, c, h) = (&particles.x, &particles.v, &particles.c, &particles.h);
     let images = nb.images();
     let three = T::c(3.0);
@@ -158,7 +177,16 @@ pub fn courant_step<T: Real, const D: usize>(
                 let s = c[i] + c[j] - three * w.min(T::zero());
                 vsig = vsig.max(s);
             }
-            courant * h[i] / vsig
+            (courant * h[i] / vsig, i)
         })
-        .reduce(|| T::c(1e30), |a, b| a.min(b))
+        .reduce(
+            || (T::c(1e30), usize::MAX),
+            |a, b| {
+                if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+                    b
+                } else {
+                    a
+                }
+            },
+        )
 }

@@ -20,11 +20,11 @@
 use nalgebra::SVector;
 use rayon::prelude::*;
 
+use super::Integrator;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density_dh};
-use crate::error::{Error, Result};
-use crate::integrate::Integrator;
+use crate::error::{Error, Result, positive};
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, unpack};
 use crate::particles::Particles;
@@ -130,6 +130,28 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         self.integrator
     }
 
+    fn eta(&self) -> f64 {
+        self.h_mode.eta()
+    }
+
+    /// The Courant number finite and positive, α and β finite and non-negative, h mode valid.
+    fn validate(&self) -> Result<()> {
+        positive("courant", self.courant)?;
+        for (name, value) in [
+            ("alpha", self.viscosity.alpha),
+            ("beta", self.viscosity.beta),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be finite and non-negative",
+                });
+            }
+        }
+        self.h_mode.validate()
+    }
+
     fn force_reach(&self) -> T {
         self.kernel.support()
     }
@@ -204,7 +226,7 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         particles: &Particles<T, D>,
         nb: &Neighbours<T, D>,
         _ws: &Self::Workspace,
-    ) -> T {
+    ) -> (T, usize) {
         courant_step(T::c(self.courant), particles, nb)
     }
 

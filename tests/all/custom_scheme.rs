@@ -24,6 +24,9 @@ impl<const D: usize, S: ForceScheme<f64, D>> ForceScheme<f64, D> for Cooling<S> 
     fn name(&self) -> String {
         format!("{}+cooling", self.inner.name())
     }
+    fn eta(&self) -> f64 {
+        self.inner.eta()
+    }
     fn force_reach(&self) -> f64 {
         self.inner.force_reach()
     }
@@ -54,7 +57,7 @@ impl<const D: usize, S: ForceScheme<f64, D>> ForceScheme<f64, D> for Cooling<S> 
         p: &Particles<f64, D>,
         nb: &Neighbours<f64, D>,
         ws: &S::Workspace,
-    ) -> f64 {
+    ) -> (f64, usize) {
         self.inner.time_step(ctx, p, nb, ws)
     }
     fn integrator(&self) -> gsph::Integrator {

@@ -88,7 +88,15 @@ fn fixed_h_keeps_h() {
     let (domain, mut p) = uniform::<2>(20, 0.075);
     let eos = IdealGas::new(1.4).unwrap();
     let mut nb = Neighbours::new();
-    compute_density(&Gaussian, &eos, &domain, &mut p, &mut nb, HMode::Fixed).unwrap();
+    compute_density(
+        &Gaussian,
+        &eos,
+        &domain,
+        &mut p,
+        &mut nb,
+        HMode::Fixed { eta: 1.2 },
+    )
+    .unwrap();
     assert!(p.h.iter().all(|&h| h == 0.075));
     assert!(
         p.rho.iter().all(|&r| (r - 1.0).abs() < 2e-4),

@@ -149,7 +149,9 @@ fn pair_forces_are_antisymmetric() {
         let mut out = TestResult::passed();
         for_each_scheme!(|s, _eta| {
             let mut s = s;
-            s.h_mode = gsph::density::HMode::Fixed;
+            s.h_mode = gsph::density::HMode::Fixed {
+                eta: s.h_mode.eta(),
+            };
             let name = ForceScheme::<f64, D>::name(&s);
             let mut sim = Simulation::new(
                 s,
