@@ -845,10 +845,104 @@ fn strong_errors() -> Vec<(&'static str, Vec<(&'static str, f64, f64)>)> {
     out
 }
 
+/// Independent acoustic star state: the tangents of the two wave curves at P_L and P_R
+/// (impedances C_K = ρ_K c_K), intersected.
+fn acoustic_reference(l: &State<f64>, r: &State<f64>, g: f64) -> (f64, f64) {
+    let (zl, zr) = (l.rho * sound(l, g), r.rho * sound(r, g));
+    let p = (zr * l.p + zl * r.p + zl * zr * (l.u - r.u)) / (zl + zr);
+    let u = (zl * l.u + zr * r.u + l.p - r.p) / (zl + zr);
+    (p.max(0.0), u)
+}
+
+/// Independent HLLC star state in its original form (Toro 2009 Eqs. 10.36-10.37), with the
+/// wave speeds of `Hllc`'s documented estimate (√ρ-weighted impedances at the mean pressure).
+fn hllc_reference(l: &State<f64>, r: &State<f64>, g: f64) -> (f64, f64) {
+    let pbar = 0.5 * (l.p + r.p);
+    let (zl, zr) = (
+        l.rho.sqrt() * (g * pbar).sqrt(),
+        r.rho.sqrt() * (g * pbar).sqrt(),
+    );
+    let pe = ((zr * l.p + zl * r.p + zl * zr * (l.u - r.u)) / (zl + zr)).max(0.0);
+    let q = |s: &State<f64>| {
+        if pe <= s.p {
+            1.0
+        } else {
+            (1.0 + (g + 1.0) / (2.0 * g) * (pe / s.p - 1.0)).sqrt()
+        }
+    };
+    let sl = l.u - sound(l, g) * q(l);
+    let sr = r.u + sound(r, g) * q(r);
+    let (ml, mr) = (l.rho * (sl - l.u), r.rho * (sr - r.u));
+    let s_star = (r.p - l.p + ml * l.u - mr * r.u) / (ml - mr);
+    ((l.p + ml * (s_star - l.u)).max(0.0), s_star)
+}
+
+/// Independent two-shock star state: the root of f_L(P) + f_R(P) + Δu = 0 with both f_K on
+/// their shock branch, by bisection (van Leer's approximation solved exactly); P* = 0 when the
+/// root is negative.
+fn two_shock_reference(l: &State<f64>, r: &State<f64>, g: f64) -> (f64, f64) {
+    let shock = |p: f64, s: &State<f64>| {
+        let a = 2.0 / ((g + 1.0) * s.rho);
+        let b = (g - 1.0) / (g + 1.0) * s.p;
+        (p - s.p) * (a / (p + b)).sqrt()
+    };
+    let f = |p: f64| shock(p, l) + shock(p, r) + (r.u - l.u);
+    let p = if f(0.0) >= 0.0 {
+        0.0
+    } else {
+        let (mut lo, mut hi) = (0.0, l.p.max(r.p));
+        while f(hi) < 0.0 {
+            hi *= 2.0;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    };
+    (p, 0.5 * (l.u + r.u) + 0.5 * (shock(p, r) - shock(p, l)))
+}
+
 #[test]
 fn error_table() {
-    // The table in the `gsph::riemann` docs (3 digits); each entry is guarded at its documented
-    // value + 1% so that a change in a solver shows up here. Order: van Leer, HLLC, acoustic.
+    // Each approximate solver against an independent calculation of what it claims to compute
+    // (to round-off, or to its iteration tolerance for van Leer), then the documented error
+    // table of the `gsph::riemann` docs against those errors to its 3 printed digits, and the
+    // documented claims: acoustic and HLLC underestimate P* on every problem, van Leer is exact
+    // where both waves are shocks.
+    let mut problems: Vec<(&'static str, State<f64>, State<f64>)> =
+        toro().into_iter().map(|t| (t.0, t.1, t.2)).collect();
+    problems.push(("strong_rarefaction", st(1.0, 0.0, 1.0), st(1.0, 3.0, 1.0)));
+    let close = |a: f64, b: f64, rel: f64, scale: f64| (a - b).abs() <= rel * scale.max(1e-300);
+    for (name, l, r) in &problems {
+        let e = Exact::default().solve(l, r, G14).unwrap();
+        let scale = e.p.abs().max(l.p.min(r.p));
+        let c = sound(l, G14).max(e.u.abs());
+        let ac = Acoustic.solve(l, r, G14).unwrap();
+        let (p, u) = acoustic_reference(l, r, G14);
+        assert!(
+            close(ac.p, p, 1e-13, scale) && close(ac.u, u, 1e-13, c),
+            "acoustic {name}"
+        );
+        let hl = Hllc.solve(l, r, G14).unwrap();
+        let (p, u) = hllc_reference(l, r, G14);
+        assert!(
+            close(hl.p, p, 1e-12, scale) && close(hl.u, u, 1e-12, c),
+            "hllc {name}"
+        );
+        // Newton stops on a relative step below 1e-6: quadratic convergence leaves < 1e-8.
+        let vl = VanLeer::default().solve(l, r, G14).unwrap();
+        let (p, u) = two_shock_reference(l, r, G14);
+        assert!(
+            close(vl.p, p, 1e-8, scale) && close(vl.u, u, 1e-8, c),
+            "van Leer {name}: {} {p}",
+            vl.p
+        );
+        assert!(
+            ac.p <= e.p && hl.p <= e.p,
+            "{name}: acoustic/HLLC above exact P*"
+        );
+    }
     let documented: &[(&str, [(f64, f64); 3])] = &[
         ("sod", [(4.08e-4, 4.15e-4), (0.187, 0.313), (0.372, 0.262)]),
         ("123", [(1.0, 0.0), (1.0, 0.0), (1.0, 0.0)]),
@@ -882,12 +976,21 @@ fn error_table() {
         }
         println!("|");
     }
+    // A printed value d of 3 significant digits stands for [d − ½ ulp, d + ½ ulp] (0.5 % of d at
+    // most); "< 1e-15" and exact zeros are upper bounds.
+    let matches = |computed: f64, doc: f64| {
+        if doc <= 1e-15 {
+            computed <= 1e-15
+        } else {
+            (computed - doc).abs() <= 5e-3 * doc
+        }
+    };
     for (name, doc) in documented {
         let e = &errs.iter().find(|x| x.0 == *name).unwrap().1;
         for (i, (dp, du)) in doc.iter().enumerate() {
             assert!(
-                e[i].1 <= 1.01 * dp + 1e-15 && e[i].2 <= 1.01 * du + 1e-15,
-                "{name} {}: {:?}",
+                matches(e[i].1, *dp) && matches(e[i].2, *du),
+                "{name} {}: computed {:?}, documented ({dp}, {du})",
                 e[i].0,
                 e[i]
             );
