@@ -13,53 +13,13 @@ use crate::Real;
 /// u* = ½(u_L + u_R) + ½(f_R(P*) − f_L(P*))
 /// ```
 ///
-/// `f` is increasing and concave, and on both branches `−f_K'/P ≤ f_K'' ≤ 0` (rarefaction:
-/// `f_K'' = −τ f_K'/P`, `τ = 1 − z = (γ+1)/(2γ)`). The error bounds below rest on this, with
-/// `tol_T = max(tol, 4ε_T)`: every answer other than the closed forms is within `tol_T/2` of the
-/// root, relative (`tol_T` after a step cut by the floor), up to round-off; Newton answers are
-/// mostly much closer.
+/// The answer is within `tol_T/2` of the root, relative, with `tol_T = max(tol, 4ε_T)`, up to
+/// round-off. Two rarefactions are answered in closed form (Toro's Eq. 4.46, exact there), weak
+/// waves by a fourth-order start when its error bound meets the tolerance, everything else by
+/// Newton from a third-order start with the iterates floored at `min(P_L, P_R)` (the root lies
+/// above it when a shock is present); weak waves are evaluated by binomial series instead of
+/// `powf`. The derivation of each path and its error bound: `doc/exact-riemann.md`.
 ///
-/// * **`f(P_min)`**: the side with `P_max` is a rarefaction there, `f(P_min) = 2c_max/(γ−1)
-///   (x^z − 1) + Δu`, `x = P_min/P_max`. `x^z − 1` is one `powf`, or for `x ≥ 1 − 1/64` a 9-term
-///   binomial series (truncation below 0.03 ε, no cancellation in `x^z − 1`).
-/// * **Two rarefactions in closed form**: `f(P_min) ≥ 0` means `P* ≤ P_min`, and Toro's
-///   two-rarefaction formula (Eq. 4.46) is exact: `P* = P_min g^(1/z)`,
-///   `g = (c_L + c_R − (γ−1)/2 Δu)/(c_max x^z + c_min)`, 0 Newton steps. `g^(1/z)` is one `powf`,
-///   or (`x ≥ 1 − 1/64`, `|(g − 1)/z| ≤ 1/32`) a 9-term binomial series, truncation below 1e-4 ε,
-///   and `u*` follows from `f_K(P*) = 2c_K/(γ−1)((P_min/P_K)^z g − 1)` exactly. This is
-///   Toro §9.5.1's two-rarefaction guess, used as the answer whenever it is one; it also makes
-///   near-vacuum states cheap and exact.
-/// * **Otherwise (at least one shock) `P* > P_min`: fourth-order start.** With
-///   `ν = −f(P_min)/(P_min f'(P_min))`, `η = P/P_min − 1`: both rarefaction curves are power laws
-///   `∝ P^z`, so their sum, continued past `P_K`, is `f(P_min) + P_min f'(P_min) ((1+η)^z − 1)/z`,
-///   with root `η_R = (1 + zν)^(1/z) − 1 = ν + τν²/2 + …` (4 terms). A shock exceeds the continued
-///   rarefaction curve of its side by `P_K/(ρ_K c_K) (c₃ y³ + E(y))`, `y = P/P_K − 1 ≥ 0`,
-///   `c₃ = τ(5τ − 4)/24`, `|E| ≤ y⁴/16` (verified for `y ≤ 0.05`, all γ > 1). Correcting `η_R`
-///   for the `c₃` terms gives `P_c` with `|f(P_c)| ≤ ν⁴/8 · P_min f'(P_min)` for `ν ≤ 1/32`, hence
-///   (by `f'(P) ≥ f'(P_min) P_min/P`) a relative error `≤ ν⁴/8`. If `ν⁴ ≤ 4 tol_T` this is the
-///   answer, with 0 Newton steps; `u*` uses the same expansion of each `f_K`.
-/// * **Newton** otherwise, from `P_c` (`ν ≤ 1/32`) or from the third-order (Chebyshev) step
-///   `P_min (1 + ν(1 + τν/2))` (Toro's PVRS / two-shock guess only if that is not finite).
-///   **Pressure floor**: every iterate is kept `≥ P_min`, which is safe because the root lies
-///   above it (so Newton can never reach `P ≤ 0`). Weak waves (`|P/P_K − 1| ≤ 1/64`) are evaluated
-///   by 9-term series (no `powf`, `sqrt` or cancellation), strong ones by the formulas above.
-/// * **Stopping**: after a Newton step `δ = P_new − P` not cut by the floor, converged when
-///   `|δ| ≤ sqrt(tol_T) min(P, P_new)`: Newton iterates of an increasing concave `f` lie below
-///   `P*`, and `|f''| ≤ f'/P` bounds the error of `P_new` by `½(δ/min(P, P_new))² P* ≤ ½ tol_T P*`
-///   (quadratic convergence, so the confirming step of a change test is not needed). The answer is
-///   `P_new − ½ f''(P) δ²/f'(P)`, the next Newton step estimated from `f''` (no new evaluation):
-///   it lies within the same bound and leaves an `O(δ³/P²)` error, so converged answers are
-///   usually accurate to round-off. Also converged when `2|δ|/(P + P_new) ≤ tol_T` (Toro's CHA
-///   test; covers a floored step) or when the residual is at round-off,
-///   `|f| ≤ 8 ε_T (|f_L| + |f_R| + |Δu| + 2c_L/(γ−1) + 2c_R/(γ−1))` (this is what makes `f32`
-///   converge to ~`f32` precision). `u*` uses each `f_K` expanded to second order from the last
-///   iterate to the answer.
-/// * **Measured Newton steps** (test `exact_iteration_counts`): weak waves mean 0.9 (max 2);
-///   random mixed states over 8 decades in `ρ` and `P`, `|u| ≤ 3c`, mean ≈ 3.5 including the
-///   0-step answers (max ≈ 11, at pressure ratios ~10⁷ with γ ≲ 1.1). The first-order pair
-///   states of the shear scene (bench `riemann_shear`, wave strengths ≲ 3e-3) need none: each is
-///   a closed form or an accepted fourth-order start, without `powf` or `sqrt` beyond the two
-///   sound speeds.
 /// * **Vacuum generation**, `2(c_L + c_R)/(γ−1) ≤ u_R − u_L`: returns `P* = 0` and `u*` the mean
 ///   of the two vacuum-front speeds, `½[(u_L + 2c_L/(γ−1)) + (u_R − 2c_R/(γ−1))]`, with 0
 ///   iterations. (Between the fronts there is no gas; [`super::ExactSolution`] samples it.)
