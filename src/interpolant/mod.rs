@@ -19,7 +19,7 @@
 //! s*_ij    = ⟨s V²⟩ / ⟨V²⟩               (the point where the pair's Riemann problem sits).
 //! ```
 //!
-//! Coordinates (reference §1): `e_ij = (x_i − x_j)/r`, origin at the pair midpoint, `j` at
+//! Coordinates: `e_ij = (x_i − x_j)/r`, origin at the pair midpoint, `j` at
 //! `s = −r/2`, `i` at `s = +r/2`; `s*` is measured from the midpoint towards `i`.
 //! The Gaussian moments used throughout are `⟨s²⟩ = σ² = h²/4`, `⟨s⁴⟩ = 3σ⁴ = 3h⁴/16`,
 //! `⟨s⁶⟩ = 15σ⁶ = 15h⁶/64` (odd moments vanish).
@@ -74,7 +74,7 @@
 //! - `s*` is *not* confined to the segment `[−r/2, r/2]`: for [`Linear`], `|s*| ≤ h̄/2`, which
 //!   exceeds `r/2` for close neighbours; for [`Cubic`] it is unbounded in principle. The sign
 //!   points towards the particle of larger specific volume (lower density). Clamping the
-//!   reconstruction point is the scheme's decision (reference §5.2), not the interpolant's.
+//!   reconstruction point is the scheme's decision ([`crate::scheme::Gsph`]), not the interpolant's.
 
 mod cubic;
 mod linear;
