@@ -12,7 +12,7 @@
 //!
 //! [`Limiter::limit`]`(Δq, δq_k)` returns the limited `q'_k Δs`; the scheme divides by `Δs` and
 //! reconstructs `q_L = q_j + q'_j (s* + Δs/2 − c_j Δt/2)`, `q_R = q_i + q'_i (s* − Δs/2 + c_i Δt/2)`
-//! (Inutsuka 2002, §3.2, the time-centred MUSCL-type reconstruction; see [`crate::scheme::Gsph`]).
+//! (Inutsuka 2002's time-centred reconstruction, as written out in [`crate::scheme::Gsph`]).
 //! The same call, with the same `Δq`, is used for both `k = i` and `k = j`.
 //!
 //! Every limiter here except [`Unlimited`] is odd (`limit(−a, −b) = −limit(a, b)`, exactly),
