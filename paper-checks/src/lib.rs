@@ -3,6 +3,7 @@
 
 pub mod fig1;
 pub mod fig2;
+pub mod kh_theory;
 pub mod plot;
 pub mod report;
 pub mod variants;
