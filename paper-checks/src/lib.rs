@@ -4,6 +4,7 @@
 pub mod fig1;
 pub mod fig2;
 pub mod kh_theory;
+pub mod khi_metrics;
 pub mod plot;
 pub mod report;
 pub mod variants;
