@@ -6,5 +6,6 @@ pub mod fig2;
 pub mod kh_theory;
 pub mod khi_metrics;
 pub mod plot;
+pub mod render;
 pub mod report;
 pub mod variants;
