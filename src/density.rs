@@ -14,7 +14,7 @@ use crate::domain::Domain;
 use crate::eos::IdealGas;
 use crate::error::{Error, Quantity, Result, positive};
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, Reach, unpack};
+use crate::neighbours::{Neighbours, Reach};
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -123,11 +123,12 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
             // the lists are rebuilt around the larger h.
             for round in 0..8 {
                 let margin = T::c(if round == 0 { MARGIN } else { RETRY_MARGIN });
-                nb.build(
+                nb.build_with_margin(
                     domain,
                     &particles.x,
                     &particles.h,
-                    support * margin,
+                    support,
+                    margin,
                     Reach::Gather,
                 )?;
                 let (x, m) = (&particles.x, &particles.m);
@@ -231,11 +232,11 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     let (f0, _) = kernel.f_df(T::zero(), D);
     let mut sf = m[i] * f0;
     let mut sdf = m[i] * dim * f0;
-    let images = nb.images();
     let support = kernel.support();
-    for &e in nb.of(i) {
-        let (j, img) = unpack(e);
-        let q = (x[i] - images[img].point(&x[j])).norm() * inv_h;
+    // Coincident mirror images (r = 0) are kept: they are the wall's own contribution.
+    for pair in nb.pairs(i, x) {
+        let j = pair.j;
+        let q = pair.r * inv_h;
         if q >= support {
             continue;
         }

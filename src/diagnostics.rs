@@ -4,7 +4,7 @@ use nalgebra::SVector;
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, unpack};
+use crate::neighbours::Neighbours;
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -51,15 +51,13 @@ pub fn consistency_error<T: Real, const D: usize, K: Kernel<T>>(
     p: &Particles<T, D>,
     nb: &Neighbours<T, D>,
 ) -> Vec<T> {
-    let images = nb.images();
     (0..p.len())
         .into_par_iter()
         .map(|i| {
             let mut s = p.m[i] / p.rho[i] * kernel.w::<D>(T::zero(), p.h[i]);
-            for &e in nb.of(i) {
-                let (j, img) = unpack(e);
-                let r = (p.x[i] - images[img].point(&p.x[j])).norm();
-                s += p.m[j] / p.rho[j] * kernel.w::<D>(r, p.h[i]);
+            for pair in nb.pairs(i, &p.x) {
+                let j = pair.j;
+                s += p.m[j] / p.rho[j] * kernel.w::<D>(pair.r, p.h[i]);
             }
             s - T::one()
         })

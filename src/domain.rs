@@ -1,15 +1,18 @@
 //! The computational box and its boundaries.
 //!
 //! A [`Domain`] is an axis-aligned box `[lo, hi]` with one [`Boundary`] per axis. Boundaries are
-//! realised by **ghost images** (see [`crate::neighbours`]): an image of particle j is the affine
+//! realised by **ghost images**: an image of particle j is the affine
 //! map `x ↦ s ⊙ x + o` with `s` a vector of ±1 and `o` an offset:
 //! - periodic: `s = 1`, `o = ±L` (a shifted copy);
 //! - mirror (a reflecting wall): `s = −1` on that axis, `o = 2·lo` or `2·hi`; the ghost's velocity
 //!   is `s ⊙ v`, i.e. the normal component reversed, its scalars (m, ρ, P, u, h) are copied;
 //! - open: no images; particles may leave the box along that axis.
 //!
-//! Images are applied on the fly in the pair loops (a neighbour entry stores the real particle
-//! and the image index), so no field is ever copied to ghosts.
+//! The domain owns its images: [`Domain::images`] lists the maps of every face combination
+//! (one per axis at most, up to 3^D − 1 besides the identity), [`Domain::axis_images`] the
+//! faces a position is near. Images are applied on the fly in the pair loops (a neighbour entry
+//! of [`crate::neighbours`] stores the real particle and the image), so no field is ever copied
+//! to ghosts. Single images are enough when [`Domain::check_support`] passes.
 
 use nalgebra::SVector;
 
@@ -131,14 +134,27 @@ impl<T: Real, const D: usize> Domain<T, D> {
         Ok(())
     }
 
-    /// Checks that the box can hold an interaction of range `support` along every periodic
-    /// axis (length > 2 · support), so that each pair interacts through one image at most.
+    /// Checks that the single images of [`Domain::images`] serve every pair within `support`
+    /// (the kernel support κ h_max: 3 h for the Gaussian, 2 h for M4):
+    /// - a periodic axis needs length L > 2 · support, so that each pair interacts through one
+    ///   image at most;
+    /// - a mirror axis needs L ≥ support: the nearest image of a double reflection, x ± 2L, lies
+    ///   at least L from any point of the box, so only then is it out of reach.
+    ///
+    /// Fails with [`Error::DomainTooSmall`] naming the axis, its boundary, its length and
+    /// `support`.
     pub fn check_support(&self, support: T) -> Result<()> {
         for axis in 0..D {
             let len = self.hi[axis] - self.lo[axis];
-            if self.boundary[axis] == Boundary::Periodic && len <= support + support {
+            let too_small = match self.boundary[axis] {
+                Boundary::Periodic => len <= support + support,
+                Boundary::Mirror => len < support,
+                Boundary::Open => false,
+            };
+            if too_small {
                 return Err(Error::DomainTooSmall {
                     axis,
+                    boundary: self.boundary[axis],
                     length: len.to_f64(),
                     support: support.to_f64(),
                 });
@@ -218,5 +234,52 @@ impl<T: Real, const D: usize> Domain<T, D> {
             ],
             Boundary::Open => [none, none],
         }
+    }
+}
+
+impl<T: Real, const D: usize> Domain<T, D> {
+    /// The image maps of the domain, indexed by the code `Σ_a choice_a 3^a` with choice 0 (none),
+    /// 1 (the lo face's image) or 2 (the hi face's image) per axis; code 0 is the identity.
+    /// Periodic: `x ↦ x + L` (lo face), `x − L` (hi face); mirror: `x ↦ 2 lo − x`, `2 hi − x`.
+    /// Codes with a non-zero choice on an open axis map like the choice 0 and are never used.
+    pub fn images(&self) -> Vec<Image<T, D>> {
+        let count = 3usize.pow(D as u32);
+        let (lo, hi, bc) = (self.lo, self.hi, self.boundary);
+        (0..count)
+            .map(|code| {
+                let mut img = Image::identity();
+                let mut c = code;
+                for axis in 0..D {
+                    let choice = c % 3;
+                    c /= 3;
+                    let len = hi[axis] - lo[axis];
+                    match (bc[axis], choice) {
+                        (_, 0) => {}
+                        (Boundary::Periodic, 1) => img.offset[axis] = len,
+                        (Boundary::Periodic, _) => img.offset[axis] = -len,
+                        (Boundary::Mirror, 1) => {
+                            img.sign[axis] = -T::one();
+                            img.offset[axis] = lo[axis] + lo[axis];
+                        }
+                        (Boundary::Mirror, _) => {
+                            img.sign[axis] = -T::one();
+                            img.offset[axis] = hi[axis] + hi[axis];
+                        }
+                        (Boundary::Open, _) => {}
+                    }
+                }
+                img
+            })
+            .collect()
+    }
+
+    /// Whether the image code uses only periodic and mirror axes (see [`Domain::images`]).
+    pub fn image_is_valid(&self, code: usize) -> bool {
+        let mut c = code;
+        (0..D).all(|axis| {
+            let choice = c % 3;
+            c /= 3;
+            choice == 0 || self.boundary[axis] != Boundary::Open
+        })
     }
 }

@@ -72,10 +72,12 @@ pub enum Error {
     },
     /// The box itself is malformed (non-finite bounds, `hi <= lo`).
     InvalidDomain { axis: usize, lo: f64, hi: f64 },
-    /// A periodic axis is too short for the kernel support: a pair would interact through two
-    /// images. Needs `length > 2 * support`.
+    /// An axis is too short for the kernel support κ h_max (3 h for the Gaussian, 2 h for M4):
+    /// a periodic axis needs `length > 2 * support` (else a pair interacts through two images),
+    /// a mirror axis `length >= support` (else a pair needs a doubly reflected image).
     DomainTooSmall {
         axis: usize,
+        boundary: crate::domain::Boundary,
         length: f64,
         support: f64,
     },
@@ -204,12 +206,19 @@ impl fmt::Display for Error {
             }
             Error::DomainTooSmall {
                 axis,
+                boundary,
                 length,
                 support,
-            } => write!(
-                f,
-                "periodic axis {axis} of length {length:e} is shorter than twice the kernel support {support:e}"
-            ),
+            } => match boundary {
+                crate::domain::Boundary::Periodic => write!(
+                    f,
+                    "periodic axis {axis} of length {length:e} is not longer than twice the kernel support {support:e} (κ h_max)"
+                ),
+                _ => write!(
+                    f,
+                    "mirror axis {axis} of length {length:e} is shorter than the kernel support {support:e} (κ h_max)"
+                ),
+            },
             Error::InvalidParameter {
                 name,
                 value,

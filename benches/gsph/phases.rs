@@ -41,7 +41,7 @@ use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
 use gsph::density::{HMode, compute_density};
 use gsph::interpolant::Linear;
 use gsph::kernel::{CubicSpline, Gaussian, Kernel};
-use gsph::neighbours::{Neighbours, Reach, unpack};
+use gsph::neighbours::{Neighbours, Reach};
 use gsph::riemann::{Acoustic, Exact, Hllc, RiemannSolver, State, VanLeer};
 use gsph::scheme::Ctx;
 use gsph::scheme::gradients::{Gradients, Wanted};
@@ -144,16 +144,10 @@ fn density_with<T: Real>(kind: Kind, p: &mut Prepared<T>) {
 
 /// Mean number of gather-list entries within `radius · h_i`.
 fn mean_within<T: Real>(nb: &Neighbours<T, 2>, p: &Particles<T, 2>, radius: f64) -> f64 {
-    let images = nb.images();
     let mut count = 0usize;
     for i in 0..p.len() {
         let lim = T::c(radius) * p.h[i];
-        for &e in nb.of(i) {
-            let (j, img) = unpack(e);
-            if (p.x[i] - images[img].point(&p.x[j])).norm() < lim {
-                count += 1;
-            }
-        }
+        count += nb.pairs(i, &p.x).filter(|pair| pair.r < lim).count();
     }
     count as f64 / p.len() as f64
 }
@@ -705,18 +699,11 @@ fn shear_pair_states<T: Real>(p: &Prepared<T>) -> Vec<(State<T>, State<T>)> {
     )
     .expect("force lists");
     let q = &p.particles;
-    let images = nb.images();
     let mut out = Vec::with_capacity(PAIRS);
     'outer: for i in (0..q.len()).step_by(8) {
-        for &e in nb.of(i) {
-            let (j, img) = unpack(e);
-            let im = &images[img];
-            let xij = q.x[i] - im.point(&q.x[j]);
-            let r = xij.norm();
-            if r <= T::zero() {
-                continue;
-            }
-            let ev = xij / r;
+        for pair in nb.pairs(i, &q.x).apart() {
+            let (j, im) = (pair.j, pair.image);
+            let ev = pair.xij / pair.r;
             out.push((
                 State {
                     rho: q.rho[j],

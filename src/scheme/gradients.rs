@@ -9,7 +9,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, unpack};
+use crate::neighbours::{Neighbours, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -31,6 +31,13 @@ struct Neighbour<T: Real, const D: usize> {
     /// m/ρ.
     vol: T,
     p: T,
+}
+
+impl<T: Real, const D: usize> Positioned<T, D> for Neighbour<T, D> {
+    #[inline(always)]
+    fn position(&self) -> &SVector<T, D> {
+        &self.x
+    }
 }
 
 /// Which gradients to compute.
@@ -64,7 +71,6 @@ impl<T: Real, const D: usize> Gradients<T, D> {
             p: pt.p[k],
         }));
         let (pk, h) = (&self.packed, &pt.h);
-        let images = nb.images();
         self.rho
             .par_iter_mut()
             .zip(self.p.par_iter_mut())
@@ -76,15 +82,9 @@ impl<T: Real, const D: usize> Gradients<T, D> {
                 let mut sv = SMatrix::<T, D, D>::zeros();
                 let a = &pk[i];
                 let inv_h = T::one() / h[i];
-                for &e in nb.of(i) {
-                    let (j, img) = unpack(e);
-                    let im = &images[img];
-                    let b = &pk[j];
-                    let xij = a.x - im.point(&b.x);
-                    let r = xij.norm();
-                    if r <= T::zero() {
-                        continue;
-                    }
+                for pair in nb.pairs(i, pk).apart() {
+                    let (im, xij, r) = (pair.image, pair.xij, pair.r);
+                    let b = &pk[pair.j];
                     let dw = kernel.dw_dr_inv_h::<D>(r, inv_h);
                     if dw == T::zero() {
                         continue;

@@ -31,11 +31,12 @@ use rayon::prelude::*;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density};
+use crate::domain::Image;
 use crate::error::{Error, Result, positive};
 use crate::interpolant::{DensityInterpolant, PairLine, Point};
 use crate::kernel::Kernel;
 use crate::limiter::{Limiter, Minmod};
-use crate::neighbours::{Neighbours, unpack};
+use crate::neighbours::{Neighbours, Pair, PairOnce, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 use crate::riemann::{RiemannSolver, State};
@@ -150,6 +151,13 @@ pub struct Packed<T: Real, const D: usize> {
     pub c: T,
 }
 
+impl<T: Real, const D: usize> Positioned<T, D> for Packed<T, D> {
+    #[inline(always)]
+    fn position(&self) -> &SVector<T, D> {
+        &self.x
+    }
+}
+
 /// A reconstructed pair state: slope-limited and traced value, or the particle value when that
 /// is not positive (for ρ and P).
 #[inline(always)]
@@ -260,13 +268,9 @@ where
         ws: &mut Self::Workspace,
         out: &mut Derivatives<T, D>,
     ) -> Result<()> {
-        let images = nb.images();
-        let gamma = ctx.eos.gamma();
         let dt = ctx.dt;
         let half = T::c(0.5);
         let scale = T::c(self.kernel_scale);
-        let second = self.order == Order::Second;
-        let slopes = I::NEEDS_SLOPES;
         let GsphWorkspace {
             gradients: g,
             pairs,
@@ -304,114 +308,19 @@ where
             }
         }));
         let pk = &*packed;
-        let shock = self.i02_constraints.map(T::c);
-        let (kernel, interp, solver, limiter) =
-            (&self.kernel, &self.interpolant, &self.solver, &self.limiter);
-        let rev = nb.reverse();
-        // A pair listed from both sides (a real neighbour with a reverse entry) is solved by
-        // its lower-index member; the other side reads the result.
-        let owned = |i: usize, j: usize, img: usize, flat: usize| {
-            img != 0 || rev.is_empty() || rev[flat] == crate::neighbours::NO_REVERSE || j > i
+        let step = PairStep {
+            gamma: ctx.eos.gamma(),
+            dt,
+            shock: self.i02_constraints.map(T::c),
         };
-
-        // The pair term of (i, entry): (P* B / r, P* B u*) with
-        // B = V²(h_i) W'(σh_i) + V²(h_j) W'(σh_j), or None when the kernels vanish.
-        let pair = |i: usize, entry: u32| -> Result<Option<(T, T)>> {
-            let (j, img) = unpack(entry);
-            let im = &images[img];
-            let (a, b) = (&pk[i], &pk[j]);
-            let xij = a.x - im.point(&b.x);
-            let r = xij.norm();
-            if r <= T::zero() {
-                return Ok(None);
-            }
-            let dwi = kernel.dw_dr_inv_h::<D>(r, a.inv_h);
-            let dwj = kernel.dw_dr_inv_h::<D>(r, b.inv_h);
-            if dwi == T::zero() && dwj == T::zero() {
-                return Ok(None);
-            }
-            let inv_r = T::one() / r;
-            let e = xij * inv_r;
-            let (vol_i, vol_j) = (a.inv_rho, b.inv_rho);
-            let (grho_i, grho_j) = if slopes || second {
-                (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
-            } else {
-                (T::zero(), T::zero())
-            };
-            let line = PairLine {
-                v_i: vol_i,
-                v_j: vol_j,
-                dv_i: -grho_i * vol_i * vol_i,
-                dv_j: -grho_j * vol_j * vol_j,
-                r,
-            };
-            let vols = interp.volumes(&line, a.h, b.h);
-            let u_r = a.v.dot(&e);
-            let u_l = im.vector(&b.v).dot(&e);
-            let (mut left, mut right) = (
-                State {
-                    rho: b.rho,
-                    p: b.p,
-                    u: u_l,
-                },
-                State {
-                    rho: a.rho,
-                    p: a.p,
-                    u: u_r,
-                },
-            );
-            let first_only = match shock {
-                Some(f) => u_l - u_r > f * a.c.min(b.c),
-                None => false,
-            };
-            if second && !first_only {
-                let tau_i = (a.c * dt).min(r);
-                let tau_j = (b.c * dt).min(r);
-                let off_r = vols.s_star - half * r + half * tau_i;
-                let off_l = vols.s_star + half * r - half * tau_j;
-                let lim = |dq: T, gi: T, gj: T| {
-                    (
-                        limiter.limit(dq, gi * r) * inv_r,
-                        limiter.limit(dq, gj * r) * inv_r,
-                    )
-                };
-                let (si, sj) = lim(a.rho - b.rho, grho_i, grho_j);
-                right.rho = traced(a.rho, si, off_r, true);
-                left.rho = traced(b.rho, sj, off_l, true);
-                let (gpi, gpj) = (a.grad_p.dot(&e), im.vector(&b.grad_p).dot(&e));
-                let (si, sj) = lim(a.p - b.p, gpi, gpj);
-                right.p = traced(a.p, si, off_r, true);
-                left.p = traced(b.p, sj, off_l, true);
-                let gui = e.dot(&(a.grad_v * e));
-                let guj = e.dot(&(im.tensor(&b.grad_v) * e));
-                let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
-                if shock.is_some() && si * sj < T::zero() {
-                    si = T::zero();
-                    sj = T::zero();
-                }
-                right.u = traced(u_r, si, off_r, false);
-                left.u = traced(u_l, sj, off_l, false);
-            }
-            let star = solver
-                .solve(&left, &right, gamma)
-                .map_err(|failure| Error::Riemann {
-                    i,
-                    j,
-                    failure,
-                    when: None,
-                })?;
-            let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
-            Ok(Some((f * inv_r, f * star.u)))
-        };
+        let once = PairOnce::new(nb);
 
         // Pass 1: the pairs each particle owns.
         let zero = (T::zero(), T::zero());
-        nb.try_for_each_entries(pairs, zero, |i, slots| -> Result<()> {
-            let base = nb.offset(i);
-            for (k, &entry) in nb.of(i).iter().enumerate() {
-                let (j, img) = unpack(entry);
-                if owned(i, j, img, base + k) {
-                    slots[k] = pair(i, entry)?.unwrap_or(zero);
+        nb.try_for_each_entries(pairs, zero, |i, mut slots| -> Result<()> {
+            for pair in nb.pairs(i, pk) {
+                if once.owns(i, &pair) {
+                    slots[pair.entry] = self.pair_term(&step, i, pk, &pair)?.unwrap_or(zero);
                 }
             }
             Ok(())
@@ -424,25 +333,17 @@ where
             .zip(out.du.par_iter_mut())
             .enumerate()
             .for_each(|(i, (ai, dui))| {
-                let base = nb.offset(i);
                 let mut acc = SVector::<T, D>::zeros();
                 let mut work = T::zero();
-                for (k, &entry) in nb.of(i).iter().enumerate() {
-                    let (j, img) = unpack(entry);
-                    let flat = base + k;
-                    let (f_r, fu) = if owned(i, j, img, flat) {
-                        pairs[flat]
-                    } else {
-                        let (f_r, fu) = pairs[rev[flat] as usize];
-                        (f_r, -fu)
-                    };
+                for pair in nb.pairs(i, pk) {
+                    let ((f_r, fu), mirrored) = once.result(i, &pair, pairs);
+                    let fu = if mirrored { -fu } else { fu };
                     if f_r == T::zero() {
                         continue;
                     }
-                    let b = &pk[j];
-                    let xij = pk[i].x - images[img].point(&b.x);
-                    acc -= xij * (b.m * f_r);
-                    work -= b.m * fu;
+                    let m_j = pk[pair.j].m;
+                    acc -= pair.xij * (m_j * f_r);
+                    work -= m_j * fu;
                 }
                 *ai = acc;
                 let v_half = pk[i].v + acc * (half * dt);
@@ -450,4 +351,176 @@ where
             });
         Ok(())
     }
+}
+
+/// The per-step constants of the pair term.
+#[derive(Clone, Copy, Debug)]
+struct PairStep<T> {
+    gamma: T,
+    dt: T,
+    /// The I02 constraint fraction f, if on.
+    shock: Option<T>,
+}
+
+impl<K, I, S, L> Gsph<K, I, S, L> {
+    /// The pair term of particle i's entry `pair` (neighbour b = pk[j] seen through the pair's
+    /// image): (P*_ij B_ij / r, P*_ij B_ij u*_ij) with
+    /// B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j), so that the pair adds
+    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work; `None` for r = 0 or
+    /// when both kernels vanish. P*, u* solve the Riemann problem along e = x_ij / r between
+    /// j (left) and i (right), with the states of [`reconstruct`] at second order.
+    #[inline(always)]
+    fn pair_term<T: Real, const D: usize>(
+        &self,
+        step: &PairStep<T>,
+        i: usize,
+        pk: &[Packed<T, D>],
+        pair: &Pair<'_, T, D>,
+    ) -> Result<Option<(T, T)>>
+    where
+        K: Kernel<T>,
+        I: DensityInterpolant<T>,
+        S: RiemannSolver<T>,
+        L: Limiter<T>,
+    {
+        let (j, im, r) = (pair.j, pair.image, pair.r);
+        let (a, b) = (&pk[i], &pk[j]);
+        if r <= T::zero() {
+            return Ok(None);
+        }
+        let dwi = self.kernel.dw_dr_inv_h::<D>(r, a.inv_h);
+        let dwj = self.kernel.dw_dr_inv_h::<D>(r, b.inv_h);
+        if dwi == T::zero() && dwj == T::zero() {
+            return Ok(None);
+        }
+        let second = self.order == Order::Second;
+        let inv_r = T::one() / r;
+        let e = pair.xij * inv_r;
+        let (vol_i, vol_j) = (a.inv_rho, b.inv_rho);
+        let grad_rho = if I::NEEDS_SLOPES || second {
+            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
+        } else {
+            (T::zero(), T::zero())
+        };
+        let line = PairLine {
+            v_i: vol_i,
+            v_j: vol_j,
+            dv_i: -grad_rho.0 * vol_i * vol_i,
+            dv_j: -grad_rho.1 * vol_j * vol_j,
+            r,
+        };
+        let vols = self.interpolant.volumes(&line, a.h, b.h);
+        let u_r = a.v.dot(&e);
+        let u_l = im.vector(&b.v).dot(&e);
+        let mut states = (
+            State {
+                rho: b.rho,
+                p: b.p,
+                u: u_l,
+            },
+            State {
+                rho: a.rho,
+                p: a.p,
+                u: u_r,
+            },
+        );
+        let first_only = match step.shock {
+            Some(f) => u_l - u_r > f * a.c.min(b.c),
+            None => false,
+        };
+        if second && !first_only {
+            let slopes = PairSlopes {
+                e,
+                r,
+                inv_r,
+                s_star: vols.s_star,
+                grad_rho,
+            };
+            states = reconstruct(
+                &self.limiter,
+                step.dt,
+                step.shock.is_some(),
+                a,
+                b,
+                im,
+                &slopes,
+                states,
+            );
+        }
+        let (left, right) = states;
+        let star = self
+            .solver
+            .solve(&left, &right, step.gamma)
+            .map_err(|failure| Error::Riemann {
+                i,
+                j,
+                failure,
+                when: None,
+            })?;
+        let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
+        Ok(Some((f * inv_r, f * star.u)))
+    }
+}
+
+/// The pair geometry the reconstruction reads: e = x_ij / r, r, 1/r, the interface s* from
+/// the pair midpoint towards i, and the density slopes along e (∇ρ_i·e, ∇ρ_j·e).
+#[derive(Clone, Copy, Debug)]
+struct PairSlopes<T: Real, const D: usize> {
+    e: SVector<T, D>,
+    r: T,
+    inv_r: T,
+    s_star: T,
+    grad_rho: (T, T),
+}
+
+/// I02's second-order, limited, time-centred Riemann states (left = j, right = i) from the
+/// first-order ones: for q = ρ, P and the normal velocity u,
+/// q_R = q_i + q'_i (s* − Δs/2 + τ_i/2), q_L = q_j + q'_j (s* + Δs/2 − τ_j/2),
+/// τ_k = min(c_k Δt, Δs), Δs = r, with the slopes q'_k (∇q_k·e, and e·(∇v)_k·e for u) limited
+/// by `limiter` acting on q'_k Δs against Δq = q_i − q_j. A traced ρ or P that is not positive
+/// falls back to the particle value. With `zero_opposite_slopes` (the I02 constraints) velocity
+/// slopes of opposite sign are zeroed.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn reconstruct<T: Real, const D: usize, L: Limiter<T>>(
+    limiter: &L,
+    dt: T,
+    zero_opposite_slopes: bool,
+    a: &Packed<T, D>,
+    b: &Packed<T, D>,
+    im: &Image<T, D>,
+    g: &PairSlopes<T, D>,
+    (mut left, mut right): (State<T>, State<T>),
+) -> (State<T>, State<T>) {
+    let half = T::c(0.5);
+    let (e, r, inv_r) = (&g.e, g.r, g.inv_r);
+    let (u_l, u_r) = (left.u, right.u);
+    let tau_i = (a.c * dt).min(r);
+    let tau_j = (b.c * dt).min(r);
+    let off_r = g.s_star - half * r + half * tau_i;
+    let off_l = g.s_star + half * r - half * tau_j;
+    let lim = |dq: T, gi: T, gj: T| {
+        (
+            limiter.limit(dq, gi * r) * inv_r,
+            limiter.limit(dq, gj * r) * inv_r,
+        )
+    };
+    let (grho_i, grho_j) = g.grad_rho;
+    let (si, sj) = lim(a.rho - b.rho, grho_i, grho_j);
+    right.rho = traced(a.rho, si, off_r, true);
+    left.rho = traced(b.rho, sj, off_l, true);
+    let (gpi, gpj) = (a.grad_p.dot(e), im.vector(&b.grad_p).dot(e));
+    let (si, sj) = lim(a.p - b.p, gpi, gpj);
+    right.p = traced(a.p, si, off_r, true);
+    left.p = traced(b.p, sj, off_l, true);
+    let gui = e.dot(&(a.grad_v * e));
+    let guj = e.dot(&(im.tensor(&b.grad_v) * e));
+    let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
+    if zero_opposite_slopes && si * sj < T::zero() {
+        si = T::zero();
+        sj = T::zero();
+    }
+    right.u = traced(u_r, si, off_r, false);
+    left.u = traced(u_l, sj, off_l, false);
+    (left, right)
 }

@@ -22,7 +22,7 @@ use rayon::prelude::*;
 use crate::domain::Domain;
 use crate::eos::IdealGas;
 use crate::error::Result;
-use crate::neighbours::{Neighbours, unpack};
+use crate::neighbours::Neighbours;
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -157,20 +157,13 @@ pub fn courant_step<T: Real, const D: usize>(
     nb: &Neighbours<T, D>,
 ) -> (T, usize) {
     let (x, v, c, h) = (&particles.x, &particles.v, &particles.c, &particles.h);
-    let images = nb.images();
     let three = T::c(3.0);
     (0..particles.len())
         .into_par_iter()
         .map(|i| {
             let mut vsig = c[i] + c[i];
-            for &e in nb.of(i) {
-                let (j, img) = unpack(e);
-                let im = &images[img];
-                let xij = x[i] - im.point(&x[j]);
-                let r = xij.norm();
-                if r <= T::zero() {
-                    continue;
-                }
+            for pair in nb.pairs(i, x).apart() {
+                let (j, im, xij, r) = (pair.j, pair.image, pair.xij, pair.r);
                 // s = c_i + c_j − 3 min(w, 0), w = v_ij·x_ij / r, without a branch on the sign
                 // (a data-dependent branch here is mispredicted half the time).
                 let w = (v[i] - im.vector(&v[j])).dot(&xij) / r;

@@ -26,7 +26,7 @@ use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density_dh};
 use crate::error::{Error, Result, positive};
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, unpack};
+use crate::neighbours::{Neighbours, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -113,6 +113,13 @@ pub struct SphPacked<T: Real, const D: usize> {
     pub p_term: T,
     /// Balsara factor (1 without the switch).
     pub balsara: T,
+}
+
+impl<T: Real, const D: usize> Positioned<T, D> for SphPacked<T, D> {
+    #[inline(always)]
+    fn position(&self) -> &SVector<T, D> {
+        &self.x
+    }
 }
 
 impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K> {
@@ -238,7 +245,6 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         ws: &mut Self::Workspace,
         out: &mut Derivatives<T, D>,
     ) -> Result<()> {
-        let images = nb.images();
         let alpha = T::c(self.viscosity.alpha);
         let beta = T::c(self.viscosity.beta);
         let half = T::c(0.5);
@@ -275,15 +281,9 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
                 let pi = a.p_term;
                 let mut acc = SVector::<T, D>::zeros();
                 let mut de = T::zero();
-                for &e in nb.of(i) {
-                    let (j, img) = unpack(e);
-                    let im = &images[img];
-                    let b = &pk[j];
-                    let xij = a.x - im.point(&b.x);
-                    let r = xij.norm();
-                    if r <= T::zero() {
-                        continue;
-                    }
+                for pair in nb.pairs(i, pk).apart() {
+                    let (im, xij, r) = (pair.image, pair.xij, pair.r);
+                    let b = &pk[pair.j];
                     let (dwi, dwj) = (
                         kernel.dw_dr_inv_h::<D>(r, a.inv_h),
                         kernel.dw_dr_inv_h::<D>(r, b.inv_h),

@@ -2,9 +2,10 @@
 //! `ForceScheme` (here by composing an existing scheme with a cooling term), and exercises the
 //! driver's handling of an unphysical state.
 
-use gsph::kernel::Gaussian;
+use gsph::density::{HMode, compute_density};
+use gsph::kernel::{Gaussian, Kernel};
 use gsph::nalgebra::SVector;
-use gsph::neighbours::Neighbours;
+use gsph::neighbours::{Neighbours, Reach};
 use gsph::riemann::Exact;
 use gsph::scene::lattice;
 use gsph::scheme::{Ctx, Derivatives};
@@ -167,4 +168,36 @@ fn negative_pressure_stops_the_run_and_keeps_the_last_good_state() {
     assert_eq!(sim.particles.x, before.x);
     assert_eq!((sim.step, sim.time), (0, 0.0));
     assert!(err.to_string().contains("at step 0"), "{err}");
+}
+
+/// A downstream pair loop over the crate's lists: the pair view yields the neighbour, its image
+/// map and x_ij, r, so a gather sum ρ_i = m_i W(0, h_i) + Σ_j m_j W(r_ij, h_i) is one line per
+/// term. It reproduces the density phase's sum.
+#[test]
+fn downstream_pair_loop_reproduces_the_density_sum() {
+    let (domain, mut p) = uniform_box();
+    let eos = IdealGas::new(5.0 / 3.0).unwrap();
+    let mut nb = Neighbours::new();
+    compute_density(
+        &Gaussian,
+        &eos,
+        &domain,
+        &mut p,
+        &mut nb,
+        HMode::Fixed { eta: 1.5 },
+    )
+    .unwrap();
+    nb.build(&domain, &p.x, &p.h, Gaussian.support(), Reach::Gather)
+        .unwrap();
+    for i in 0..p.len() {
+        let mut rho = p.m[i] * Gaussian.w::<2>(0.0, p.h[i]);
+        for pair in nb.pairs(i, &p.x) {
+            rho += p.m[pair.j] * Gaussian.w::<2>(pair.r, p.h[i]);
+        }
+        assert!(
+            (rho / p.rho[i] - 1.0).abs() < 1e-12,
+            "particle {i}: {rho} vs {}",
+            p.rho[i]
+        );
+    }
 }

@@ -158,3 +158,54 @@ fn density_independent_of_thread_count() {
         );
     }
 }
+
+/// A mirror strip two lattice cells wide is narrower than the Gaussian's support 3h: the
+/// density phase fails with the axis and the support κ h_max (no search margin) instead of
+/// summing without the doubly reflected images.
+#[test]
+fn mirror_strip_narrower_than_the_support_is_an_error() {
+    let (nx, dx) = (16, 1.0 / 16.0);
+    let domain = Domain::<f64, 2>::new(
+        SVector::zeros(),
+        SVector::<f64, 2>::new(1.0, 2.0 * dx),
+        [Boundary::Periodic, Boundary::Mirror],
+    )
+    .unwrap();
+    let x = lattice(
+        SVector::zeros(),
+        SVector::<f64, 2>::new(1.0, 2.0 * dx),
+        [nx, 2],
+    );
+    let np = x.len();
+    let h = 1.5 * dx;
+    let mut p = Particles::new(
+        x,
+        vec![SVector::zeros(); np],
+        vec![dx * dx; np],
+        vec![1.0; np],
+        vec![h; np],
+    )
+    .unwrap();
+    let eos = IdealGas::new(5.0 / 3.0).unwrap();
+    let err = compute_density(
+        &Gaussian,
+        &eos,
+        &domain,
+        &mut p,
+        &mut Neighbours::new(),
+        HMode::adaptive::<f64>(1.5),
+    )
+    .unwrap_err();
+    match err {
+        gsph::Error::DomainTooSmall {
+            axis,
+            boundary,
+            support,
+            ..
+        } => {
+            assert_eq!((axis, boundary), (1, Boundary::Mirror));
+            assert!((support - 3.0 * h).abs() < 1e-15, "support {support}");
+        }
+        e => panic!("unexpected error {e}"),
+    }
+}

@@ -1,7 +1,7 @@
 //! Cell-grid neighbour lists against the brute-force reference.
 
 use gsph::nalgebra::SVector;
-use gsph::neighbours::{Neighbours, Reach, brute_force, unpack};
+use gsph::neighbours::{NO_REVERSE, Neighbours, PairOnce, Reach, brute_force};
 use gsph::{Boundary, Domain};
 use quickcheck::{QuickCheck, TestResult};
 
@@ -30,27 +30,36 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
         // entries have none.
         nb.compute_reverse();
         let rev = nb.reverse();
+        let once = PairOnce::new(&nb);
         for i in 0..n {
-            for (k, &e) in nb.of(i).iter().enumerate() {
-                let flat = nb.offset(i) + k;
-                let (j, img) = unpack(e);
-                let r = rev[flat];
-                if img != 0 {
-                    if r != gsph::neighbours::NO_REVERSE {
+            for pair in nb.pairs(i, &x) {
+                let (j, r) = (pair.j, rev[pair.entry]);
+                if !pair.is_real() {
+                    if r != NO_REVERSE {
                         return TestResult::error("image entry with a reverse");
+                    }
+                    if !once.owns(i, &pair) {
+                        return TestResult::error("image entry not solved by its particle");
                     }
                     continue;
                 }
                 let r = r as usize;
-                let back = nb.of(j).get(r.wrapping_sub(nb.offset(j))).copied();
-                if back.map(unpack) != Some((i, 0)) || rev[r] as usize != flat {
+                let back = nb.pairs(j, &x).find(|q| q.entry == r);
+                if back.map(|q| (q.j, q.is_real())) != Some((i, true))
+                    || rev[r] as usize != pair.entry
+                {
                     return TestResult::error(format!("reverse of {i} -> {j} is wrong"));
+                }
+                // Solved once: by exactly one of the two members, the lower index.
+                let back = back.unwrap();
+                if once.owns(i, &pair) == once.owns(j, &back) || once.owns(i, &pair) != (j > i) {
+                    return TestResult::error(format!("pair {i}, {j} not solved once"));
                 }
             }
         }
     }
     for i in 0..n {
-        let mut got: Vec<(usize, usize)> = nb.of(i).iter().map(|&e| unpack(e)).collect();
+        let mut got = nb.listed(i);
         got.sort();
         if got != reference[i] {
             return TestResult::error(format!(
@@ -59,9 +68,8 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
             ));
         }
         // The stored image really is within reach.
-        for &e in nb.of(i) {
-            let (j, _) = unpack(e);
-            let r = (x[i] - nb.position(&x, e)).norm();
+        for pair in nb.pairs(i, &x) {
+            let (j, r) = (pair.j, pair.r);
             let hh = if reach == Reach::Gather {
                 h[i]
             } else {
@@ -112,7 +120,7 @@ fn every_uniform_boundary_kind() {
             let total: usize = reference.iter().map(Vec::len).sum();
             assert_eq!(nb.total(), total, "{b:?} {reach:?}");
             for i in 0..x.len() {
-                let mut got: Vec<_> = nb.of(i).iter().map(|&e| unpack(e)).collect();
+                let mut got = nb.listed(i);
                 got.sort();
                 assert_eq!(got, reference[i], "{b:?} {reach:?} particle {i}");
             }
@@ -131,10 +139,10 @@ fn symmetric_reach_is_symmetric() {
     let h: Vec<f64> = (0..300).map(|_| rng.range(0.05, 0.2)).collect();
     let mut nb = Neighbours::new();
     nb.build(&domain, &x, &h, 2.0, Reach::Symmetric).unwrap();
-    let count = |i: usize, j: usize| nb.of(i).iter().filter(|&&e| unpack(e).0 == j).count();
+    let count = |i: usize, j: usize| nb.pairs(i, &x).filter(|p| p.j == j).count();
     for i in 0..x.len() {
-        for &e in nb.of(i) {
-            let (j, _) = unpack(e);
+        for pair in nb.pairs(i, &x) {
+            let j = pair.j;
             assert_eq!(count(i, j), count(j, i), "pair ({i}, {j})");
         }
     }
@@ -152,6 +160,67 @@ fn too_small_periodic_box_is_rejected() {
         .unwrap_err();
     assert!(
         matches!(err, gsph::Error::DomainTooSmall { axis: 0, .. }),
+        "{err}"
+    );
+}
+
+/// A mirror axis narrower than the kernel support would need doubly reflected images: the build
+/// fails with the axis, its boundary and the support κ h_max.
+#[test]
+fn too_narrow_mirror_strip_is_rejected() {
+    let domain = Domain::<f64, 2>::new(
+        SVector::zeros(),
+        SVector::<f64, 2>::new(2.0, 0.5),
+        [Boundary::Periodic, Boundary::Mirror],
+    )
+    .unwrap();
+    let x = vec![SVector::<f64, 2>::new(1.0, 0.25); 3];
+    let h = vec![0.3; 3];
+    let err = Neighbours::new()
+        .build(&domain, &x, &h, 2.0, Reach::Gather)
+        .unwrap_err();
+    match err {
+        gsph::Error::DomainTooSmall {
+            axis,
+            boundary,
+            length,
+            support,
+        } => {
+            assert_eq!((axis, boundary), (1, Boundary::Mirror));
+            assert_eq!(length, 0.5);
+            assert_eq!(support, 2.0 * 0.3);
+        }
+        e => panic!("unexpected error {e}"),
+    }
+    assert!(err.to_string().contains("mirror axis 1"), "{err}");
+    // As wide as the support: accepted.
+    let h = vec![0.25; 3];
+    assert!(
+        Neighbours::new()
+            .build(&domain, &x, &h, 2.0, Reach::Gather)
+            .is_ok()
+    );
+}
+
+/// The density search widens the list by a margin; the domain check and the error quote the
+/// kernel support alone.
+#[test]
+fn search_margin_is_not_part_of_the_checked_support() {
+    let domain =
+        Domain::<f64, 1>::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic)
+            .unwrap();
+    let x = vec![SVector::repeat(0.5); 3];
+    // 2 · 2 · 0.24 = 0.96 < 1 < 2 · 2 · 0.24 · 1.1.
+    let h = vec![0.24; 3];
+    let mut nb = Neighbours::new();
+    nb.build_with_margin(&domain, &x, &h, 2.0, 1.1, Reach::Gather)
+        .unwrap();
+    let h = vec![0.26; 3];
+    let err = nb
+        .build_with_margin(&domain, &x, &h, 2.0, 1.1, Reach::Gather)
+        .unwrap_err();
+    assert!(
+        matches!(err, gsph::Error::DomainTooSmall { axis: 0, boundary: Boundary::Periodic, support, .. } if support == 2.0 * 0.26),
         "{err}"
     );
 }

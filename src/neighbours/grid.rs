@@ -1,0 +1,125 @@
+//! The cell grid: points sorted by cell, and the query of one particle's neighbours.
+//!
+//! Cells are at least half the search radius R wide, and a query visits the 5^D block of cells
+//! around the particle's cell: the searched volume is (5/2)^D R^D instead of 3^D R^D with cells
+//! of width R (2-D: 6.25 against 9 R², for a disc of 3.14 R²).
+
+use nalgebra::SVector;
+
+use super::{Reach, pack};
+use crate::real::Real;
+
+/// Cells searched per axis around a particle's cell (cells are at least half the reach wide).
+pub(super) const BLOCK: usize = 5;
+
+/// A grid point: packed entry (real index, image code), position, smoothing length.
+pub(super) type Point<T, const D: usize> = (u32, SVector<T, D>, T);
+
+/// A read-only view of the built grid.
+pub(super) struct GridView<'a, T: Real, const D: usize> {
+    pub sorted: &'a [Point<T, D>],
+    pub cell_start: &'a [u32],
+    pub dims: [usize; D],
+    pub origin: SVector<T, D>,
+    pub inv_cell: T,
+}
+
+#[inline(always)]
+fn cell_coord<T: Real, const D: usize>(
+    p: &SVector<T, D>,
+    origin: &SVector<T, D>,
+    inv: T,
+    dims: &[usize; D],
+) -> [usize; D] {
+    let mut c = [0usize; D];
+    for axis in 0..D {
+        let k = ((p[axis] - origin[axis]) * inv).floor().to_f64();
+        c[axis] = (k.max(0.0) as usize).min(dims[axis] - 1);
+    }
+    c
+}
+
+/// Flat index of the cell holding `p` (axis 0 fastest).
+#[inline(always)]
+pub(super) fn cell_index<T: Real, const D: usize>(
+    p: &SVector<T, D>,
+    origin: &SVector<T, D>,
+    inv: T,
+    dims: &[usize; D],
+) -> usize {
+    let c = cell_coord(p, origin, inv, dims);
+    let mut idx = 0;
+    for axis in (0..D).rev() {
+        idx = idx * dims[axis] + c[axis];
+    }
+    idx
+}
+
+impl<T: Real, const D: usize> GridView<'_, T, D> {
+    /// Appends to `out` the entries within reach of particle i (itself excluded), cell by cell
+    /// in increasing cell index, and, when `SLOTS`, their grid slots to `slots`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn query<const SLOTS: bool>(
+        &self,
+        i: usize,
+        xi: &SVector<T, D>,
+        hi: T,
+        kappa: T,
+        reach: Reach,
+        out: &mut Vec<u32>,
+        slots: &mut Vec<u32>,
+    ) {
+        let c = cell_coord(xi, &self.origin, self.inv_cell, &self.dims);
+        let self_entry = pack(i, 0);
+        let gather_r2 = (kappa * hi) * (kappa * hi);
+        let k2 = kappa * kappa;
+        // Iterate over the 5^D block of cells around c.
+        let blocks = BLOCK.pow(D as u32);
+        for b in 0..blocks {
+            let mut bb = b;
+            let mut idx = 0usize;
+            let mut ok = true;
+            let mut cc = [0usize; D];
+            for axis in 0..D {
+                let off = (bb % BLOCK) as isize - (BLOCK / 2) as isize;
+                bb /= BLOCK;
+                let k = c[axis] as isize + off;
+                if k < 0 || k >= self.dims[axis] as isize {
+                    ok = false;
+                    break;
+                }
+                cc[axis] = k as usize;
+            }
+            if !ok {
+                continue;
+            }
+            for axis in (0..D).rev() {
+                idx = idx * self.dims[axis] + cc[axis];
+            }
+            let (s, e) = (
+                self.cell_start[idx] as usize,
+                self.cell_start[idx + 1] as usize,
+            );
+            for (k, &(entry, ref p, hj)) in self.sorted[s..e].iter().enumerate() {
+                if entry == self_entry {
+                    continue;
+                }
+                let r2 = (xi - p).norm_squared();
+                let lim = match reach {
+                    Reach::Gather => gather_r2,
+                    Reach::Symmetric => {
+                        let hm = hi.max(hj);
+                        k2 * hm * hm
+                    }
+                };
+                if r2 < lim {
+                    out.push(entry);
+                    if SLOTS {
+                        slots.push((s + k) as u32);
+                    }
+                }
+            }
+        }
+    }
+}
