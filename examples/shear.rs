@@ -19,8 +19,8 @@ mod cli;
 
 use std::time::Instant;
 
-use gsph::integrate::task_times;
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::timing::task_times;
 use gsph::{ForceScheme, Real, RunConfig, Simulation};
 
 const HELP: &str = "\
@@ -63,8 +63,11 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
     type Output = Result<Report, String>;
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
         let o = self.0;
-        let (domain, eos, particles) =
-            gsph::scene::shear_layer::<T>(o.nx, eta).map_err(|e| e.to_string())?;
+        let gsph::Scene {
+            domain,
+            eos,
+            particles,
+        } = gsph::scene::shear_layer::<T>(o.nx, eta).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = particles.len();
         let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())
@@ -89,7 +92,7 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
             steps: o.steps,
             wall,
             warmup,
-            t_end: sim.time,
+            t_end: sim.time(),
             neighbours: sim.neighbour_counts(),
             threads: rayon::current_num_threads(),
             timings: sim.timings(),

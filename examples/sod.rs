@@ -50,7 +50,8 @@ impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
     type Output = Result<Report, String>;
     fn visit<S: ForceScheme<T, D>>(self, scheme: S, eta: f64) -> Self::Output {
         let o = self.0;
-        let tube = ShockTube::<T, D>::sod(o.n, eta).map_err(|e| e.to_string())?;
+        let sod = ShockTube::sod();
+        let tube = sod.scene::<T, D>(o.n, eta).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = tube.particles.len();
         let mut sim = tube
@@ -61,9 +62,9 @@ impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
             .run_until(o.t_end, |_| true)
             .map_err(|e| e.to_string())?;
         let wall = start.elapsed().as_secs_f64();
-        let l1 = l1_errors(&tube.exact, &sim.particles, o.t_end);
+        let l1 = l1_errors(sod.exact(), sim.particles(), o.t_end);
         if let Some(path) = &o.csv {
-            write_csv(path, &sim.particles, &tube.exact, o.t_end)
+            write_csv(path, sim.particles(), sod.exact(), o.t_end)
                 .map_err(|e| format!("{path}: {e}"))?;
         }
         Ok(Report {

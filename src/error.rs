@@ -17,6 +17,8 @@ pub enum Quantity {
     SmoothingLength,
     Acceleration,
     EnergyRate,
+    /// The free user label [`crate::Particles::tag`].
+    Tag,
 }
 
 impl fmt::Display for Quantity {
@@ -32,6 +34,7 @@ impl fmt::Display for Quantity {
             Quantity::SmoothingLength => "smoothing length",
             Quantity::Acceleration => "acceleration",
             Quantity::EnergyRate => "internal energy rate",
+            Quantity::Tag => "tag",
         };
         f.write_str(s)
     }
@@ -114,6 +117,17 @@ pub enum Error {
         failure: RiemannFailure,
         when: Option<When>,
     },
+    /// A Riemann problem given by its two states (not a particle pair), e.g. the initial states of
+    /// a shock tube for [`crate::riemann::ExactSolution::new`], has no solution: non-physical
+    /// input or no convergence.
+    RiemannProblem { failure: RiemannFailure },
+}
+
+impl From<RiemannFailure> for Error {
+    /// A failure of a Riemann problem outside a pair loop: [`Error::RiemannProblem`].
+    fn from(failure: RiemannFailure) -> Self {
+        Error::RiemannProblem { failure }
+    }
 }
 
 impl Error {
@@ -255,6 +269,7 @@ impl fmt::Display for Error {
                 "Riemann solver failed for pair ({i}, {j}): {failure}{}",
                 when_str(when)
             ),
+            Error::RiemannProblem { failure } => write!(f, "Riemann problem: {failure}"),
         }
     }
 }

@@ -30,6 +30,7 @@ use crate::neighbours::{Neighbours, Reach};
 use crate::particles::{Particles, apply};
 use crate::real::Real;
 use crate::scheme::{Ctx, Derivatives, ForceScheme, Integrator};
+use crate::timing::{Timings, timed};
 
 /// Run parameters of the driver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,6 +43,30 @@ pub struct RunConfig {
     pub dt_min: f64,
     /// Reorder particles by grid cell every this many steps (0: never).
     pub sort_every: u64,
+}
+
+impl RunConfig {
+    /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`
+    /// (`dt_max` may be infinite), none NaN; a violation is an [`Error::InvalidParameter`]
+    /// naming the field.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::positive("force_factor", self.force_factor)?;
+        if !(self.dt_min >= 0.0 && self.dt_min.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "dt_min",
+                value: self.dt_min,
+                reason: "must be finite and non-negative",
+            });
+        }
+        if !(self.dt_max > self.dt_min) {
+            return Err(Error::InvalidParameter {
+                name: "dt_max",
+                value: self.dt_max,
+                reason: "must exceed dt_min",
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for RunConfig {
@@ -63,86 +88,43 @@ pub struct StepInfo {
     pub step: u64,
 }
 
-/// Wall-clock seconds spent in each phase of the steps so far (all threads together count once:
-/// these are elapsed times of the driver's phases, not CPU time). [`Simulation::timings`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Timings {
-    /// [`ForceScheme::density`]: the density's neighbour build and the h iteration.
-    pub density: f64,
-    /// [`ForceScheme::gradients`].
-    pub gradients: f64,
-    /// The force loop's symmetric neighbour build and its reverse index.
-    pub force_build: f64,
-    /// [`ForceScheme::time_step`] and the force criterion.
-    pub time_step: f64,
-    /// [`ForceScheme::forces`].
-    pub forces: f64,
-    /// Updates of x, v, u, the saved state and the periodic reordering by cell.
-    pub update: f64,
-}
-
-impl Timings {
-    /// The sum of all phases.
-    pub fn total(&self) -> f64 {
-        self.density
-            + self.gradients
-            + self.force_build
-            + self.time_step
-            + self.forces
-            + self.update
-    }
-}
-
-/// (CPU time, run-queue wait) in seconds, summed over the threads of this process, from Linux's
-/// `/proc/self/task/*/schedstat` (ns resolution); `None` elsewhere. The wait is time a runnable
-/// thread spent waiting for a core: the contention on a shared machine. For cost measurements
-/// (the shear example, the speed–accuracy chart) that must not count other jobs' load.
-pub fn task_times() -> Option<(f64, f64)> {
-    let mut cpu = 0u64;
-    let mut wait = 0u64;
-    for entry in std::fs::read_dir("/proc/self/task").ok()? {
-        let path = entry.ok()?.path().join("schedstat");
-        let text = std::fs::read_to_string(path).ok()?;
-        let mut f = text.split_whitespace();
-        cpu += f.next()?.parse::<u64>().ok()?;
-        wait += f.next()?.parse::<u64>().ok()?;
-    }
-    Some((cpu as f64 * 1e-9, wait as f64 * 1e-9))
-}
-
-/// Adds the elapsed time of `f` to `slot`.
-#[inline]
-fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
-    let t = std::time::Instant::now();
-    let r = f();
-    *slot += t.elapsed().as_secs_f64();
-    r
-}
-
 /// A scene in motion: particles, box, equation of state and scheme, stepped to an end time.
+///
+/// The state is read through accessors ([`Simulation::particles`], [`Simulation::time`], …).
+/// It can be changed only through [`Simulation::particles_mut`], which discards the cached force
+/// evaluation (a KDK step then evaluates the forces afresh at the edited state) and makes the
+/// next evaluation re-validate the particles as [`Simulation::new`] does. A step after an edit is
+/// therefore the step a new `Simulation` of the edited particles would take, bit for bit, when
+/// the scheme's step does not depend on the previous step's accelerations (KDK schemes; the I02
+/// step's force criterion uses a^{n−1}).
 pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
-    pub scheme: S,
-    pub domain: Domain<T, D>,
-    pub eos: IdealGas<T>,
-    pub particles: Particles<T, D>,
+    scheme: S,
+    domain: Domain<T, D>,
+    eos: IdealGas<T>,
+    particles: Particles<T, D>,
     /// dv/dt and du/dt of the last force evaluation.
-    pub derivatives: Derivatives<T, D>,
-    pub config: RunConfig,
-    pub time: f64,
-    pub step: u64,
+    derivatives: Derivatives<T, D>,
+    config: RunConfig,
+    time: f64,
+    step: u64,
     workspace: S::Workspace,
     nb_density: Neighbours<T, D>,
     nb_force: Neighbours<T, D>,
     saved: Option<Particles<T, D>>,
     /// Whether `derivatives` belong to the current positions (KDK reuses them).
     evaluated: bool,
+    /// Whether `particles` have been checked since they were last handed out mutably.
+    validated: bool,
     half_v: Vec<SVector<T, D>>,
     half_u: Vec<T>,
     timings: Timings,
 }
 
 impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
-    /// Checks the particles against the box (wrapping periodic axes) and sets up the buffers.
+    /// Validates the scheme ([`ForceScheme::validate`]), the run parameters
+    /// ([`RunConfig::validate`]) and the particles ([`Particles::validate`]: the error names the
+    /// quantity and the particle), then checks the particles against the box (wrapping periodic
+    /// axes, [`Domain::check`]) and sets up the buffers.
     pub fn new(
         scheme: S,
         domain: Domain<T, D>,
@@ -151,20 +133,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         config: RunConfig,
     ) -> Result<Self> {
         scheme.validate()?;
-        domain.check(&particles)?;
-        for i in 0..particles.len() {
-            let (mut x, mut v) = (particles.x[i], particles.v[i]);
-            domain.enforce(&mut x, &mut v);
-            particles.x[i] = x;
-            particles.v[i] = v;
-        }
-        if !(config.dt_min >= 0.0) || !(config.dt_max > config.dt_min) {
-            return Err(Error::InvalidParameter {
-                name: "dt_min/dt_max",
-                value: config.dt_min,
-                reason: "need 0 <= dt_min < dt_max",
-            });
-        }
+        config.validate()?;
+        admit(&domain, &mut particles)?;
         let n = particles.len();
         Ok(Self {
             scheme,
@@ -180,10 +150,78 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             nb_force: Neighbours::new(),
             saved: None,
             evaluated: false,
+            validated: true,
             half_v: Vec::new(),
             half_u: Vec::new(),
             timings: Timings::default(),
         })
+    }
+
+    /// The particles: the state x, v, m, u, h, tag and ρ, P, c of the last density evaluation.
+    pub fn particles(&self) -> &Particles<T, D> {
+        &self.particles
+    }
+
+    /// The particles for editing. Discards the cached force evaluation and makes the next
+    /// [`advance`](Self::advance), [`evaluate`](Self::evaluate) or [`refresh`](Self::refresh)
+    /// validate the particles and check them against the box (an [`crate::Error`] naming the
+    /// quantity and the particle, the state left as edited) before using them.
+    pub fn particles_mut(&mut self) -> &mut Particles<T, D> {
+        self.evaluated = false;
+        self.validated = false;
+        &mut self.particles
+    }
+
+    /// dv/dt and du/dt of the last force evaluation (zero before the first).
+    pub fn derivatives(&self) -> &Derivatives<T, D> {
+        &self.derivatives
+    }
+
+    /// Simulation time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Number of steps taken.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// The force scheme.
+    pub fn scheme(&self) -> &S {
+        &self.scheme
+    }
+
+    /// The box.
+    pub fn domain(&self) -> &Domain<T, D> {
+        &self.domain
+    }
+
+    /// The equation of state.
+    pub fn eos(&self) -> &IdealGas<T> {
+        &self.eos
+    }
+
+    /// The run parameters.
+    pub fn config(&self) -> &RunConfig {
+        &self.config
+    }
+
+    /// The particles, consuming the simulation.
+    pub fn into_particles(self) -> Particles<T, D> {
+        self.particles
+    }
+
+    /// Validates particles handed out by [`Simulation::particles_mut`] since the last check.
+    fn revalidate(&mut self) -> Result<()> {
+        if !self.validated {
+            admit(&self.domain, &mut self.particles)?;
+            if self.derivatives.a.len() != self.particles.len() {
+                self.derivatives = Derivatives::zeros(self.particles.len());
+            }
+            self.validated = true;
+        }
+        Ok(())
     }
 
     /// The scheme's workspace (gradients etc.) as of the last evaluation.
@@ -263,6 +301,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     /// One force evaluation at the current state with Δt = 0 (e.g. the acceleration profile of
     /// Fig. 1); leaves positions and velocities unchanged.
     pub fn evaluate(&mut self) -> Result<()> {
+        self.revalidate()?;
         self.prepare()?;
         self.forces(T::zero())?;
         self.evaluated = true;
@@ -271,6 +310,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
 
     /// Recomputes ρ, P, c (and h) at the current positions, e.g. for output after a run.
     pub fn refresh(&mut self) -> Result<()> {
+        self.revalidate()?;
         self.evaluated = false;
         self.prepare()
     }
@@ -301,6 +341,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
 
     /// Advances one step, at most to `t_end`. On error the state before the step is restored.
     pub fn advance(&mut self, t_end: f64) -> Result<StepInfo> {
+        self.revalidate()?;
         let (step, time) = (self.step, self.time);
         let started = std::time::Instant::now();
         let phases_before = self.timings.total();
@@ -516,6 +557,23 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         // The lists refer to the old order: a KDK step re-evaluates before using them.
         self.evaluated = false;
     }
+}
+
+/// Validates `particles` and checks them against `domain`, then wraps periodic axes (and
+/// reflects at mirror walls) with [`Domain::enforce`]; on error `particles` are unchanged.
+fn admit<T: Real, const D: usize>(
+    domain: &Domain<T, D>,
+    particles: &mut Particles<T, D>,
+) -> Result<()> {
+    particles.validate()?;
+    domain.check(particles)?;
+    for i in 0..particles.len() {
+        let (mut x, mut v) = (particles.x[i], particles.v[i]);
+        domain.enforce(&mut x, &mut v);
+        particles.x[i] = x;
+        particles.v[i] = v;
+    }
+    Ok(())
 }
 
 fn finite<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {

@@ -18,16 +18,19 @@ pub mod riemann;
 pub mod scene;
 pub mod scheme;
 pub mod select;
+pub mod timing;
 
 pub use nalgebra;
 
 pub use domain::{Boundary, Domain};
 pub use eos::IdealGas;
 pub use error::{Error, Quantity, Result};
-pub use integrate::{RunConfig, Simulation, StepInfo, Timings};
-pub use particles::Particles;
+pub use integrate::{RunConfig, Simulation, StepInfo};
+pub use particles::{ParticleInit, Particles};
 pub use real::Real;
+pub use scene::Scene;
 pub use scheme::{Derivatives, ForceScheme, Gsph, Integrator, Order, StandardSph};
+pub use timing::Timings;
 
 /// The README's examples, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

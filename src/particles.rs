@@ -63,20 +63,48 @@ fn check_finite<T: Real, const D: usize>(q: Quantity, values: &[SVector<T, D>]) 
     Ok(())
 }
 
+/// The state a user gives for each particle, by name: positions `x`, velocities `v`, masses
+/// `m`, specific internal energies `u` and initial smoothing lengths `h` (one entry per
+/// particle). Turned into [`Particles`] by [`Particles::new`], which validates it; the named
+/// fields keep `m`, `u` and `h`, all `Vec<T>`, from being swapped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParticleInit<T: Real, const D: usize> {
+    pub x: Vec<SVector<T, D>>,
+    pub v: Vec<SVector<T, D>>,
+    pub m: Vec<T>,
+    pub u: Vec<T>,
+    pub h: Vec<T>,
+}
+
 impl<T: Real, const D: usize> Particles<T, D> {
-    /// Builds a particle set from positions, velocities, masses, specific internal energies and
-    /// initial smoothing lengths. Rejects an empty set, arrays of different lengths, non-finite
-    /// positions or velocities and non-positive (or non-finite) masses, energies and h; the error
-    /// names the quantity and the first offending particle. Whether the positions lie in a box is
-    /// checked by [`crate::Domain::check`].
-    pub fn new(
-        x: Vec<SVector<T, D>>,
-        v: Vec<SVector<T, D>>,
-        m: Vec<T>,
-        u: Vec<T>,
-        h: Vec<T>,
-    ) -> Result<Self> {
+    /// Builds a particle set from `init`; ρ, P and c start at zero (a scheme's density phase
+    /// sets them) and every tag at 0. The set is checked by [`Particles::validate`]; whether the
+    /// positions lie in a box is checked by [`crate::Domain::check`].
+    pub fn new(init: ParticleInit<T, D>) -> Result<Self> {
+        let ParticleInit { x, v, m, u, h } = init;
         let n = x.len();
+        let p = Self {
+            x,
+            v,
+            m,
+            u,
+            h,
+            rho: vec![T::zero(); n],
+            p: vec![T::zero(); n],
+            c: vec![T::zero(); n],
+            tag: vec![0; n],
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the user state: a non-empty set of at most 2^27 particles, every array as long as
+    /// `x` ([`Error::LengthMismatch`] naming the array), finite positions and velocities, and
+    /// finite positive masses, energies and smoothing lengths ([`Error::InvalidParticle`] naming
+    /// the quantity and the first offending particle). ρ, P and c are outputs of the density
+    /// phase and are only checked for length.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.x.len();
         if n == 0 {
             return Err(Error::Empty);
         }
@@ -87,31 +115,26 @@ impl<T: Real, const D: usize> Particles<T, D> {
                 reason: "at most 2^27 particles are supported",
             });
         }
-        check_len(Quantity::Velocity, n, v.len())?;
-        check_len(Quantity::Mass, n, m.len())?;
-        check_len(Quantity::InternalEnergy, n, u.len())?;
-        check_len(Quantity::SmoothingLength, n, h.len())?;
-        check_finite(Quantity::Position, &x)?;
-        check_finite(Quantity::Velocity, &v)?;
-        check_positive(Quantity::Mass, &m)?;
-        check_positive(Quantity::InternalEnergy, &u)?;
-        check_positive(Quantity::SmoothingLength, &h)?;
-        Ok(Self {
-            x,
-            v,
-            m,
-            u,
-            h,
-            rho: vec![T::zero(); n],
-            p: vec![T::zero(); n],
-            c: vec![T::zero(); n],
-            tag: vec![0; n],
-        })
+        check_len(Quantity::Velocity, n, self.v.len())?;
+        check_len(Quantity::Mass, n, self.m.len())?;
+        check_len(Quantity::InternalEnergy, n, self.u.len())?;
+        check_len(Quantity::SmoothingLength, n, self.h.len())?;
+        check_len(Quantity::Density, n, self.rho.len())?;
+        check_len(Quantity::Pressure, n, self.p.len())?;
+        check_len(Quantity::SoundSpeed, n, self.c.len())?;
+        check_len(Quantity::Tag, n, self.tag.len())?;
+        check_finite(Quantity::Position, &self.x)?;
+        check_finite(Quantity::Velocity, &self.v)?;
+        check_positive(Quantity::Mass, &self.m)?;
+        check_positive(Quantity::InternalEnergy, &self.u)?;
+        check_positive(Quantity::SmoothingLength, &self.h)?;
+        Ok(())
     }
 
-    /// Sets the user tags (one per particle).
+    /// Sets the user tags (one per particle; a different count is an [`Error::LengthMismatch`]
+    /// of [`Quantity::Tag`]).
     pub fn with_tags(mut self, tag: Vec<u32>) -> Result<Self> {
-        check_len(Quantity::Position, self.len(), tag.len())?;
+        check_len(Quantity::Tag, self.len(), tag.len())?;
         self.tag = tag;
         Ok(self)
     }

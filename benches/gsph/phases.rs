@@ -57,7 +57,12 @@ use std::hint::black_box;
 
 /// McNally's smooth shear layer (`gsph::scene::shear_layer`), h = η Δx.
 fn shear_scene<T: Real>(nx: usize, eta: f64) -> (Domain<T, 2>, IdealGas<T>, Particles<T, 2>) {
-    gsph::scene::shear_layer(nx, eta).expect("shear scene")
+    let gsph::Scene {
+        domain,
+        eos,
+        particles,
+    } = gsph::scene::shear_layer(nx, eta).expect("shear scene");
+    (domain, eos, particles)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -815,36 +820,17 @@ pub fn benches(c: &mut Criterion) {
 // ---------------------------------------------------------------------------------------------
 // The same benchmarks timed by process CPU time
 
-/// CPU time of the whole process (all threads), `CLOCK_PROCESS_CPUTIME_ID`: unlike the wall
-/// clock it does not count the time a runnable thread waits for a core, so it measures the work
-/// of a phase on a machine shared with other jobs. On 1 thread it equals the wall time of an
+/// CPU time of the whole process (all threads), [`gsph::timing::process_cpu_time`]: unlike the
+/// wall clock it does not count the time a runnable thread waits for a core, so it measures the
+/// work of a phase on a machine shared with other jobs. On 1 thread it equals the wall time of an
 /// idle machine; on k threads it is the total work (k × wall at perfect efficiency, plus any
 /// spinning of idle rayon workers), so it does not show serial sections — use wall time on an
 /// idle machine for parallel efficiency.
 pub struct ProcessCpuTime;
 
-#[repr(C)]
-struct Timespec {
-    tv_sec: i64,
-    tv_nsec: i64,
-}
-
-unsafe extern "C" {
-    fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
-}
-
-/// `CLOCK_PROCESS_CPUTIME_ID` on Linux.
-const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
-
 fn process_cpu_time() -> Duration {
-    let mut ts = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec (two C longs, i64 on 64-bit Linux) to `ts`.
-    let rc = unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_PROCESS_CPUTIME_ID) failed");
-    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+    gsph::timing::process_cpu_time()
+        .expect("process CPU time needs Linux /proc/self/task/*/schedstat")
 }
 
 static WALL: WallTime = WallTime;

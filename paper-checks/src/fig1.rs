@@ -316,13 +316,13 @@ impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
             .map(|&rho| eta * (sc.m / rho).powf(1.0 / D as f64))
             .collect();
         let u: Vec<f64> = sc.rho0.iter().map(|&rho| eos.energy(rho, P0)).collect();
-        let particles = Particles::new(
-            sc.x.clone(),
-            vec![SVector::zeros(); n],
-            vec![sc.m; n],
+        let particles = Particles::new(gsph::ParticleInit {
+            x: sc.x.clone(),
+            v: vec![SVector::zeros(); n],
+            m: vec![sc.m; n],
             u,
-            h0,
-        )
+            h: h0,
+        })
         .map_err(|e| e.to_string())?;
         let domain =
             Domain::new(sc.lo, sc.hi, [Boundary::Periodic; D]).map_err(|e| e.to_string())?;
@@ -338,7 +338,7 @@ impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
         for _ in 0..6 {
             sim.evaluate().map_err(|e| e.to_string())?;
             p_dev = sim
-                .particles
+                .particles()
                 .p
                 .iter()
                 .map(|p| (p / P0 - 1.0).abs())
@@ -347,15 +347,15 @@ impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
                 break;
             }
             for i in 0..n {
-                sim.particles.u[i] = eos.energy(sim.particles.rho[i], P0);
+                sim.particles_mut().u[i] = eos.energy(sim.particles().rho[i], P0);
             }
         }
         let _ = self.case;
-        let p = &sim.particles;
+        let p = sim.particles();
         Ok(Raw {
             name,
             eta,
-            a: sim.derivatives.a.clone(),
+            a: sim.derivatives().a.clone(),
             m: p.m.clone(),
             rho: p.rho.clone(),
             p: p.p.clone(),

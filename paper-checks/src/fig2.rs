@@ -359,9 +359,15 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
             .iter()
             .map(|&r| T::c(eta * (sc.m / r).sqrt()))
             .collect();
-        let particles = Particles::new(x, vec![SVector::zeros(); n], vec![T::c(sc.m); n], u, h)
-            .and_then(|p| p.with_tags((0..n as u32).collect()))
-            .map_err(|e| e.to_string())?;
+        let particles = Particles::new(gsph::ParticleInit {
+            x,
+            v: vec![SVector::zeros(); n],
+            m: vec![T::c(sc.m); n],
+            u,
+            h,
+        })
+        .and_then(|p| p.with_tags((0..n as u32).collect()))
+        .map_err(|e| e.to_string())?;
         let domain = Domain::new(
             SVector::<T, 2>::new(T::c(-L), T::c(-L)),
             SVector::<T, 2>::new(T::c(L), T::c(L)),
@@ -373,12 +379,12 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
         if self.eq == Equilibrium::Particle {
             sim.refresh().map_err(|e| e.to_string())?;
             for i in 0..n {
-                let rho = sim.particles.rho[i];
-                sim.particles.u[i] = eos.energy(rho, T::c(p0));
+                let rho = sim.particles().rho[i];
+                sim.particles_mut().u[i] = eos.energy(rho, T::c(p0));
             }
         }
         let meta = &sc.meta;
-        let a0 = amplitude(&sim.particles, meta);
+        let a0 = amplitude(sim.particles(), meta);
         let mut run = DampingRun {
             n,
             steps: 0,
@@ -389,12 +395,12 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
         };
         let mut snaps = Vec::new();
         let snap = |sim: &Simulation<T, 2, S>| Snapshot {
-            t: sim.time / T_SC,
+            t: sim.time() / T_SC,
             points: sim
-                .particles
+                .particles()
                 .x
                 .iter()
-                .zip(&sim.particles.tag)
+                .zip(&sim.particles().tag)
                 .map(|(p, &t)| {
                     (
                         p[0].to_f64(),
@@ -421,11 +427,11 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
             let ratio = &mut run.ratio;
             let kin = &mut run.kinetic;
             sim.run_until(stop * T_SC, |s| {
-                let t = s.time / T_SC;
+                let t = s.time() / T_SC;
                 if times.last().is_none_or(|&l| t > l) {
                     times.push(t);
-                    ratio.push(amplitude(&s.particles, meta) / a0);
-                    kin.push(kinetic(&s.particles));
+                    ratio.push(amplitude(s.particles(), meta) / a0);
+                    kin.push(kinetic(s.particles()));
                 }
                 true
             })
@@ -435,7 +441,7 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
             }
         }
         run.wall_s = start.elapsed().as_secs_f64();
-        run.steps = sim.step;
+        run.steps = sim.step();
         Ok((run, snaps))
     }
 }

@@ -10,8 +10,9 @@ use nalgebra::SVector;
 use crate::domain::{Boundary, Domain};
 use crate::eos::IdealGas;
 use crate::error::Result;
-use crate::particles::Particles;
+use crate::particles::{ParticleInit, Particles};
 use crate::real::Real;
+use crate::scene::Scene;
 
 const RHO1: f64 = 1.0;
 const RHO2: f64 = 2.0;
@@ -36,11 +37,8 @@ fn ramp(y: f64, a: f64, b: f64) -> f64 {
     }
 }
 
-/// The shear layer on an nx × nx lattice: box, gas and particles.
-pub fn shear_layer<T: Real>(
-    nx: usize,
-    eta: f64,
-) -> Result<(Domain<T, 2>, IdealGas<T>, Particles<T, 2>)> {
+/// The shear layer on an nx × nx lattice, h = η Δx with the scheme's η.
+pub fn shear_layer<T: Real>(nx: usize, eta: f64) -> Result<Scene<T, 2>> {
     let domain = Domain::new(
         SVector::<T, 2>::zeros(),
         SVector::<T, 2>::repeat(T::one()),
@@ -72,6 +70,10 @@ pub fn shear_layer<T: Real>(
             tag.push(u32::from(y > 0.25 && y < 0.75));
         }
     }
-    let particles = Particles::new(x, v, m, u, h)?.with_tags(tag)?;
-    Ok((domain, eos, particles))
+    let particles = Particles::new(ParticleInit { x, v, m, u, h })?.with_tags(tag)?;
+    Ok(Scene {
+        domain,
+        eos,
+        particles,
+    })
 }

@@ -55,6 +55,13 @@ pub fn random_box<const D: usize>(
     let u = (0..np)
         .map(|_| eos.energy(1.0, 1.0) * rng.range(0.9, 1.1))
         .collect();
-    let p = Particles::new(x, v, m, u, vec![eta * dx; np]).unwrap();
+    let p = Particles::new(gsph::ParticleInit {
+        x,
+        v,
+        m,
+        u,
+        h: vec![eta * dx; np],
+    })
+    .unwrap();
     (domain, eos, p)
 }

@@ -86,13 +86,13 @@ fn uniform_box() -> (Domain<f64, 2>, Particles<f64, 2>) {
         Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic).unwrap();
     let x = lattice(SVector::zeros(), SVector::repeat(1.0), [n; 2]);
     let np = x.len();
-    let p = Particles::new(
+    let p = Particles::new(gsph::ParticleInit {
         x,
-        vec![SVector::zeros(); np],
-        vec![dx * dx; np],
-        vec![1.0; np],
-        vec![1.5 * dx; np],
-    )
+        v: vec![SVector::zeros(); np],
+        m: vec![dx * dx; np],
+        u: vec![1.0; np],
+        h: vec![1.5 * dx; np],
+    })
     .unwrap();
     (domain, p)
 }
@@ -114,7 +114,7 @@ fn downstream_scheme_runs_with_the_driver() {
     )
     .unwrap();
     assert_eq!(
-        ForceScheme::<f64, 2>::name(&sim.scheme),
+        ForceScheme::<f64, 2>::name(sim.scheme()),
         "cw03/exact+cooling"
     );
     let mut expected = 1.0;
@@ -122,7 +122,7 @@ fn downstream_scheme_runs_with_the_driver() {
         let info = sim.advance(f64::INFINITY).unwrap();
         expected *= 1.0 - info.dt / 2.0;
     }
-    for &u in &sim.particles.u {
+    for &u in &sim.particles().u {
         assert!(
             (u / expected - 1.0).abs() < 1e-12,
             "u = {u}, expected {expected}"
@@ -147,7 +147,7 @@ fn negative_pressure_stops_the_run_and_keeps_the_last_good_state() {
         RunConfig::default(),
     )
     .unwrap();
-    let before = sim.particles.clone();
+    let before = sim.particles().clone();
     let err = sim.advance(1.0).unwrap_err();
     match err {
         Error::Unphysical {
@@ -163,8 +163,8 @@ fn negative_pressure_stops_the_run_and_keeps_the_last_good_state() {
         }
         e => panic!("unexpected {e}"),
     }
-    assert_eq!(sim.particles.u, before.u);
-    assert_eq!(sim.particles.x, before.x);
-    assert_eq!((sim.step, sim.time), (0, 0.0));
+    assert_eq!(sim.particles().u, before.u);
+    assert_eq!(sim.particles().x, before.x);
+    assert_eq!((sim.step(), sim.time()), (0, 0.0));
     assert!(err.to_string().contains("at step 0"), "{err}");
 }

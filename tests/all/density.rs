@@ -16,13 +16,13 @@ fn uniform<const D: usize>(n: usize, h: f64) -> (Domain<f64, D>, Particles<f64, 
     let x = lattice(SVector::zeros(), SVector::repeat(1.0), [n; D]);
     let np = x.len();
     let m = 1.0 / np as f64;
-    let p = Particles::new(
+    let p = Particles::new(gsph::ParticleInit {
         x,
-        vec![SVector::zeros(); np],
-        vec![m; np],
-        vec![1.0; np],
-        vec![h; np],
-    )
+        v: vec![SVector::zeros(); np],
+        m: vec![m; np],
+        u: vec![1.0; np],
+        h: vec![h; np],
+    })
     .unwrap();
     (domain, p)
 }
@@ -114,13 +114,13 @@ fn density_independent_of_thread_count() {
     let n = 2000;
     let x: Vec<SVector<f64, 2>> = (0..n).map(|_| rng.vector::<2>(0.0, 1.0)).collect();
     let domain = Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Mirror).unwrap();
-    let base = Particles::new(
+    let base = Particles::new(gsph::ParticleInit {
         x,
-        vec![SVector::zeros(); n],
-        vec![1.0 / n as f64; n],
-        vec![1.0; n],
-        vec![0.03; n],
-    )
+        v: vec![SVector::zeros(); n],
+        m: vec![1.0 / n as f64; n],
+        u: vec![1.0; n],
+        h: vec![0.03; n],
+    })
     .unwrap();
     let eos = IdealGas::new(1.4).unwrap();
     let run = |threads: usize| {

@@ -24,13 +24,13 @@ fn consistency_error_on_lattice_and_at_a_density_step() {
     x.extend(lattice(V2::new(0.5, 0.0), V2::new(1.0, 1.0), [16, 32]));
     let n = x.len();
     let m = 1.0 / (64.0 * 64.0);
-    let mut p = Particles::new(
+    let mut p = Particles::new(gsph::ParticleInit {
         x,
-        vec![V2::zeros(); n],
-        vec![m; n],
-        vec![1.0; n],
-        vec![0.02; n],
-    )
+        v: vec![V2::zeros(); n],
+        m: vec![m; n],
+        u: vec![1.0; n],
+        h: vec![0.02; n],
+    })
     .unwrap();
     let mut nb = Neighbours::new();
     compute_density(
@@ -65,13 +65,13 @@ fn balsara_switch_separates_shear_from_compression() {
     let mut scheme = StandardSph::new(CubicSpline, 1.2);
     scheme.viscosity.balsara = true;
     let run = |v: Vec<V2>| {
-        let mut p = Particles::new(
-            x.clone(),
+        let mut p = Particles::new(gsph::ParticleInit {
+            x: x.clone(),
             v,
-            vec![1.0 / n as f64; n],
-            vec![1.0; n],
-            vec![0.04; n],
-        )
+            m: vec![1.0 / n as f64; n],
+            u: vec![1.0; n],
+            h: vec![0.04; n],
+        })
         .unwrap();
         let mut nb = Neighbours::new();
         let mut ws = Default::default();

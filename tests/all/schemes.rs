@@ -74,14 +74,14 @@ fn drifts<S: ForceScheme<f64, D>, const D: usize>(
 ) -> (f64, f64) {
     let (domain, eos, p) = random_box::<D>(seed, n, 0.3, eta);
     let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
-    let t0 = totals(&sim.particles);
-    let scale: f64 = (0..sim.particles.len())
-        .map(|i| sim.particles.m[i] * sim.particles.v[i].norm())
+    let t0 = totals(sim.particles());
+    let scale: f64 = (0..sim.particles().len())
+        .map(|i| sim.particles().m[i] * sim.particles().v[i].norm())
         .sum();
     for _ in 0..steps {
         sim.advance(f64::INFINITY).unwrap();
     }
-    let t1 = totals(&sim.particles);
+    let t1 = totals(sim.particles());
     (
         (t1.momentum - t0.momentum).norm() / scale,
         (t1.energy() - t0.energy()).abs() / t0.energy(),
@@ -145,7 +145,7 @@ fn pair_forces_are_antisymmetric() {
         let h = (0..k).map(|_| rng.range(0.1, 0.2)).collect();
         let domain =
             Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Open).unwrap();
-        let base = Particles::new(x, v, m, u, h).unwrap();
+        let base = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap();
         let mut out = TestResult::passed();
         for_each_scheme!(|s, _eta| {
             let mut s = s;
@@ -162,8 +162,8 @@ fn pair_forces_are_antisymmetric() {
             )
             .unwrap();
             sim.evaluate().unwrap();
-            let p = &sim.particles;
-            let a = &sim.derivatives.a;
+            let p = sim.particles();
+            let a = &sim.derivatives().a;
             let net: SVector<f64, D> = (0..k).map(|i| a[i] * p.m[i]).sum();
             let scale: f64 = (0..k).map(|i| (a[i] * p.m[i]).norm()).sum();
             if scale == 0.0 || net.norm() > 1e-14 * scale {
@@ -198,39 +198,39 @@ fn uniform_state_stays_uniform() {
         let x = lattice(SVector::zeros(), SVector::repeat(1.0), [n; D]);
         let np = x.len();
         let v0 = SVector::<f64, D>::from_fn(|a, _| 0.3 - 0.1 * a as f64);
-        let p = Particles::new(
-            x.clone(),
-            vec![v0; np],
-            vec![dx.powi(D as i32); np],
-            vec![1.5; np],
-            vec![eta * dx; np],
-        )
+        let p = Particles::new(gsph::ParticleInit {
+            x: x.clone(),
+            v: vec![v0; np],
+            m: vec![dx.powi(D as i32); np],
+            u: vec![1.5; np],
+            h: vec![eta * dx; np],
+        })
         .unwrap();
         let name = s.name();
         let mut sim =
             Simulation::new(s, domain, IdealGas::new(5.0 / 3.0).unwrap(), p, no_sort()).unwrap();
         let rho0 = {
             sim.refresh().unwrap();
-            sim.particles.rho[0]
+            sim.particles().rho[0]
         };
         for _ in 0..10 {
             sim.advance(f64::INFINITY).unwrap();
         }
         sim.refresh().unwrap();
-        let t = sim.time;
+        let t = sim.time();
         for i in 0..np {
-            let moved = domain.separation(&sim.particles.x[i], &x[i]) - v0 * t;
+            let moved = domain.separation(&sim.particles().x[i], &x[i]) - v0 * t;
             assert!(
                 moved.norm() < 1e-12,
                 "{name} D={D}: particle {i} drifted by {:e}",
                 moved.norm()
             );
             assert!(
-                (sim.particles.rho[i] / rho0 - 1.0).abs() < 1e-12,
+                (sim.particles().rho[i] / rho0 - 1.0).abs() < 1e-12,
                 "{name} D={D}: density changed"
             );
             assert!(
-                (sim.particles.v[i] - v0).norm() < 1e-12,
+                (sim.particles().v[i] - v0).norm() < 1e-12,
                 "{name} D={D}: velocity changed"
             );
         }
@@ -265,11 +265,11 @@ fn galilean_invariance() {
                 "{name}: steps differ {da} {db}"
             );
         }
-        let t = a.time;
-        let vmax = a.particles.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        for i in 0..a.particles.len() {
-            let dx = domain.separation(&b.particles.x[i], &a.particles.x[i]) - boost * t;
-            let dv = b.particles.v[i] - a.particles.v[i] - boost;
+        let t = a.time();
+        let vmax = a.particles().v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for i in 0..a.particles().len() {
+            let dx = domain.separation(&b.particles().x[i], &a.particles().x[i]) - boost * t;
+            let dv = b.particles().v[i] - a.particles().v[i] - boost;
             assert!(
                 dx.norm() < 1e-9,
                 "{name} D={D}: particle {i} offset {:e}",
@@ -319,17 +319,18 @@ fn time_step_collapse_is_reported() {
         }
         e => panic!("unexpected {e}"),
     }
-    assert_eq!(sim.particles.x, before.x);
-    assert_eq!(sim.particles.v, before.v);
-    assert_eq!(sim.particles.u, before.u);
-    assert_eq!(sim.step, 0);
+    assert_eq!(sim.particles().x, before.x);
+    assert_eq!(sim.particles().v, before.v);
+    assert_eq!(sim.particles().u, before.u);
+    assert_eq!(sim.step(), 0);
 }
 
 /// A Riemann solver that fails (here: the exact solver allowed a single Newton step on the Sod
 /// tube) stops the run with an error naming the pair, the step and the time.
 #[test]
 fn riemann_failure_is_reported() {
-    let tube = gsph::scene::ShockTube::<f64, 1>::sod(90, 1.5).unwrap();
+    let sod = gsph::scene::ShockTube::sod();
+    let tube = sod.scene::<f64, 1>(90, 1.5).unwrap();
     let solver = Exact {
         max_iter: 1,
         ..Exact::default()
@@ -345,7 +346,7 @@ fn riemann_failure_is_reported() {
             ..
         } => {
             // The failing pair straddles the interface (the only place with a pressure jump).
-            let x = &sim.particles.x;
+            let x = &sim.particles().x;
             assert!(x[*i][0] * x[*j][0] < 0.0, "{err}");
         }
         e => panic!("unexpected {e}"),
@@ -376,7 +377,7 @@ fn steps_independent_of_thread_count() {
             for _ in 0..5 {
                 sim.advance(f64::INFINITY).unwrap();
             }
-            sim.particles
+            sim.into_particles()
         })
     }
     for_each_scheme!(|s, eta| {

@@ -17,15 +17,16 @@ struct Sod(usize);
 impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = (f64, Vec<(f64, f64)>);
     fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
-        let tube = ShockTube::<T, 1>::sod(self.0, eta).unwrap();
+        let sod = ShockTube::sod();
+        let tube = sod.scene::<T, 1>(self.0, eta).unwrap();
         let mut sim = tube.simulation(scheme, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
-        let l1 = l1_errors(&tube.exact, &sim.particles, 0.2).rho;
-        let mut profile: Vec<(f64, f64)> = (0..sim.particles.len())
+        let l1 = l1_errors(sod.exact(), sim.particles(), 0.2).rho;
+        let mut profile: Vec<(f64, f64)> = (0..sim.particles().len())
             .map(|i| {
                 (
-                    sim.particles.x[i][0].to_f64(),
-                    sim.particles.rho[i].to_f64(),
+                    sim.particles().x[i][0].to_f64(),
+                    sim.particles().rho[i].to_f64(),
                 )
             })
             .collect();
@@ -126,10 +127,11 @@ fn second_order_variants_beat_first_order() {
     use gsph::riemann::Exact;
     use gsph::{Gsph, Order};
     fn run<S: ForceScheme<f64, 1>>(s: S) -> f64 {
-        let tube = ShockTube::<f64, 1>::sod(300, 1.5).unwrap();
+        let sod = ShockTube::sod();
+        let tube = sod.scene::<f64, 1>(300, 1.5).unwrap();
         let mut sim = tube.simulation(s, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
-        l1_errors(&tube.exact, &sim.particles, 0.2).rho
+        l1_errors(sod.exact(), sim.particles(), 0.2).rho
     }
     let base = Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
     let mut i02 = base;

@@ -27,7 +27,14 @@ fn invalid(err: Error) -> (usize, Quantity) {
 
 #[test]
 fn empty_set() {
-    let err = Particles::<f64, 2>::new(vec![], vec![], vec![], vec![], vec![]).unwrap_err();
+    let err = Particles::<f64, 2>::new(gsph::ParticleInit {
+        x: vec![],
+        v: vec![],
+        m: vec![],
+        u: vec![],
+        h: vec![],
+    })
+    .unwrap_err();
     assert_eq!(err, Error::Empty);
 }
 
@@ -35,11 +42,18 @@ fn empty_set() {
 fn non_finite_position_and_velocity() {
     let (mut x, v, m, u, h) = good(4);
     x[2].y = f64::NAN;
-    let e = Particles::new(x, v.clone(), m.clone(), u.clone(), h.clone()).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit {
+        x,
+        v: v.clone(),
+        m: m.clone(),
+        u: u.clone(),
+        h: h.clone(),
+    })
+    .unwrap_err();
     assert_eq!(invalid(e), (2, Quantity::Position));
     let (x, mut v, ..) = good(4);
     v[3].x = f64::INFINITY;
-    let e = Particles::new(x, v, m, u, h).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
     assert_eq!(invalid(e), (3, Quantity::Velocity));
 }
 
@@ -47,15 +61,29 @@ fn non_finite_position_and_velocity() {
 fn non_positive_mass_energy_h() {
     let (x, v, mut m, u, h) = good(4);
     m[1] = 0.0;
-    let e = Particles::new(x.clone(), v.clone(), m, u.clone(), h.clone()).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit {
+        x: x.clone(),
+        v: v.clone(),
+        m,
+        u: u.clone(),
+        h: h.clone(),
+    })
+    .unwrap_err();
     assert_eq!(invalid(e), (1, Quantity::Mass));
     let (_, _, m, mut u, _) = good(4);
     u[0] = -1.0;
-    let e = Particles::new(x.clone(), v.clone(), m.clone(), u, h.clone()).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit {
+        x: x.clone(),
+        v: v.clone(),
+        m: m.clone(),
+        u,
+        h: h.clone(),
+    })
+    .unwrap_err();
     assert_eq!(invalid(e), (0, Quantity::InternalEnergy));
     let (_, _, _, u, mut h) = good(4);
     h[3] = f64::NAN;
-    let e = Particles::new(x, v, m, u, h).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
     assert_eq!(invalid(e), (3, Quantity::SmoothingLength));
 }
 
@@ -63,7 +91,7 @@ fn non_positive_mass_energy_h() {
 fn length_mismatch() {
     let (x, v, m, u, mut h) = good(4);
     h.pop();
-    let e = Particles::new(x, v, m, u, h).unwrap_err();
+    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
     assert!(matches!(
         e,
         Error::LengthMismatch {
@@ -78,7 +106,7 @@ fn length_mismatch() {
 fn outside_non_periodic_box() {
     let (mut x, v, m, u, h) = good(4);
     x[1].y = 1.5;
-    let p = Particles::new(x, v, m, u, h).unwrap();
+    let p = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap();
     let domain = Domain::new(
         V2::zeros(),
         V2::repeat(1.0),

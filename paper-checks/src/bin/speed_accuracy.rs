@@ -27,9 +27,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use gsph::integrate::task_times;
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::timing::task_times;
 use gsph::{ForceScheme, Real, RunConfig};
 use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
@@ -244,7 +244,8 @@ struct Sod {
 impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = Result<Outcome, String>;
     fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
-        let tube = ShockTube::<T, 1>::sod(self.n, eta).map_err(|e| e.to_string())?;
+        let sod = ShockTube::sod();
+        let tube = sod.scene::<T, 1>(self.n, eta).map_err(|e| e.to_string())?;
         let n = tube.particles.len();
         let mut sim = tube
             .simulation(scheme, RunConfig::default())
@@ -257,7 +258,7 @@ impl<T: Real> SchemeVisitor<T, 1> for Sod {
             (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
             _ => None,
         };
-        let l1 = l1_errors(&tube.exact, &sim.particles, T_END);
+        let l1 = l1_errors(sod.exact(), sim.particles(), T_END);
         Ok(Outcome {
             n,
             steps,
