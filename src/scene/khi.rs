@@ -11,11 +11,12 @@
 
 use nalgebra::SVector;
 
+use super::Scene;
 use super::two_layer::{Rows, TwoLayer};
 use crate::domain::{Boundary, Domain};
 use crate::eos::IdealGas;
 use crate::error::Result;
-use crate::particles::Particles;
+use crate::particles::{ParticleInit, Particles};
 use crate::real::Real;
 
 /// Parameters of a two-layer KHI set-up.
@@ -109,12 +110,8 @@ impl Khi {
         TwoLayer::isotropic(columns, self.width, self.height, self.chi, self.rows)
     }
 
-    /// Box, gas and particles with `columns` upper-layer columns and h = η (m/ρ)^{1/2}.
-    pub fn build<T: Real>(
-        &self,
-        columns: usize,
-        eta: f64,
-    ) -> Result<(Domain<T, 2>, IdealGas<T>, Particles<T, 2>)> {
+    /// The scene with `columns` upper-layer columns and h = η (m/ρ)^{1/2}.
+    pub fn build<T: Real>(&self, columns: usize, eta: f64) -> Result<Scene<T, 2>> {
         let domain = Domain::new(
             SVector::<T, 2>::new(T::zero(), T::c(-self.height)),
             SVector::<T, 2>::new(T::c(self.width), T::c(self.height)),
@@ -151,8 +148,19 @@ impl Khi {
             h.push(T::c(eta * (m / rho).sqrt()));
             tag.push(u32::from(!upper));
         }
-        let particles = Particles::new(x, v, vec![T::c(m); n], u, h)?.with_tags(tag)?;
-        Ok((domain, eos, particles))
+        let particles = Particles::new(ParticleInit {
+            x,
+            v,
+            m: vec![T::c(m); n],
+            u,
+            h,
+        })?
+        .with_tags(tag)?;
+        Ok(Scene {
+            domain,
+            eos,
+            particles,
+        })
     }
 }
 
@@ -173,7 +181,11 @@ mod tests {
     #[test]
     fn the_scene_is_in_pressure_equilibrium_with_the_seeded_mode() {
         for setup in [Khi::cin10_1to2(), Khi::cin10_1to10(), Khi::cin10_diagonal()] {
-            let (domain, eos, p) = setup.build::<f64>(24, 1.5).unwrap();
+            let Scene {
+                domain,
+                eos,
+                particles: p,
+            } = setup.build::<f64>(24, 1.5).unwrap();
             domain.check(&p).unwrap();
             let lay = setup.layout(24);
             assert_eq!(p.len(), lay.len());

@@ -5,7 +5,7 @@ use gsph::kernel::{CubicSpline, Gaussian, Kernel};
 use gsph::nalgebra::SVector;
 use gsph::neighbours::Neighbours;
 use gsph::scene::lattice;
-use gsph::{Boundary, Domain, IdealGas, Particles};
+use gsph::{Boundary, Domain, IdealGas, ParticleInit, Particles};
 
 use crate::common::Rng;
 
@@ -178,13 +178,13 @@ fn mirror_strip_narrower_than_the_support_is_an_error() {
     );
     let np = x.len();
     let h = 1.5 * dx;
-    let mut p = Particles::new(
+    let mut p = Particles::new(ParticleInit {
         x,
-        vec![SVector::zeros(); np],
-        vec![dx * dx; np],
-        vec![1.0; np],
-        vec![h; np],
-    )
+        v: vec![SVector::zeros(); np],
+        m: vec![dx * dx; np],
+        u: vec![1.0; np],
+        h: vec![h; np],
+    })
     .unwrap();
     let eos = IdealGas::new(5.0 / 3.0).unwrap();
     let err = compute_density(
