@@ -1,8 +1,14 @@
 //! Numerical reproductions of the figures of Cha, Inutsuka & Nayakshin (2010), "Kelvin-Helmholtz
-//! instabilities with Godunov SPH", with gsph. One module per figure; the binary runs them all.
+//! instabilities with Godunov SPH", with gsph. One module per figure, each split into its scene
+//! (set-up and run), analysis (measured quantities), rows (the paper's claims with thresholds)
+//! and output (CSV and PNG); [`checks::CHECKS`] lists the figures the binary runs.
 
+pub mod checks;
+pub mod error;
 pub mod fig1;
 pub mod fig2;
 pub mod plot;
 pub mod report;
 pub mod variants;
+
+pub use error::{Error, Result};

@@ -10,65 +10,91 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
+use paper_checks::checks::{self, CHECKS, Check, Settings};
 use paper_checks::report::{self, Row};
-use paper_checks::{fig1, fig2};
+use paper_checks::{Error, Result, fig2};
 
-const HELP: &str = "\
+/// The help text, with one entry per check of [`CHECKS`].
+fn help() -> String {
+    let names: Vec<&str> = CHECKS.iter().map(|c| c.name).collect();
+    let mut checks = String::new();
+    for c in &CHECKS {
+        for (k, line) in c.about.lines().enumerate() {
+            let head = if k == 0 {
+                format!("{}: ", c.name)
+            } else {
+                String::new()
+            };
+            checks.push_str(&format!("                     {head:<6}{}\n", line.trim()));
+        }
+    }
+    format!(
+        "\
 paper-checks: numerical checks of Cha, Inutsuka & Nayakshin (2010), 'Kelvin-Helmholtz
 instabilities with Godunov SPH', with gsph.
 
-Usage: paper-checks [--check fig1|fig2] [--out <dir>] [--nx <n>] [--json] [--help]
+Usage: paper-checks [--check {names}] [--out <dir>] [--nx <n>] [--json] [--help]
 
-  --check fig1|fig2  run one check (default: all)
-                     fig1: force across a density step in pressure equilibrium (1-D, 2-D;
-                           1:2 and 1:10; standard SPH, CW03, I02 GSPH linear/cubic)
-                     fig2: perturbation damping test of section 3.2 to 4 t_sc
-  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
+  --check {names}  run one check (default: all)
+{checks}  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
                      (default paper-checks/out)
-  --nx <n>           Fig. 2 resolution: upper-layer columns (default 40, N = 2520;
+  --nx <n>           Fig. 2 resolution: upper-layer columns (default {nx}, N = 2520;
                      80 gives N = 10080)
   --json             print the rows as a JSON array instead of a table
   --help             this text
 
-Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run error.";
+Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run error.",
+        names = names.join("|"),
+        nx = fig2::NX_DEFAULT,
+    )
+}
 
 struct Opts {
-    checks: Vec<String>,
+    checks: Vec<&'static Check>,
     out: PathBuf,
-    nx: usize,
+    settings: Settings,
     json: bool,
 }
 
-fn parse() -> Result<Option<Opts>, String> {
+fn parse() -> Result<Option<Opts>> {
     let mut o = Opts {
-        checks: vec!["fig1".into(), "fig2".into()],
+        checks: CHECKS.iter().collect(),
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/out")),
-        nx: fig2::NX_DEFAULT,
+        settings: Settings::default(),
         json: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
-        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
+        let mut value = |name: &str| {
+            args.next()
+                .ok_or_else(|| Error::Usage(format!("{name} needs a value")))
+        };
         match a.as_str() {
             "--help" | "-h" => return Ok(None),
             "--json" => o.json = true,
             "--check" => {
                 let c = value("--check")?;
-                if c != "fig1" && c != "fig2" {
-                    return Err(format!("unknown check '{c}' (expected fig1 or fig2)"));
-                }
-                o.checks = vec![c];
+                let names: Vec<&str> = CHECKS.iter().map(|c| c.name).collect();
+                let check = checks::find(&c).ok_or_else(|| {
+                    Error::Usage(format!(
+                        "unknown check '{c}' (expected {})",
+                        names.join(" or ")
+                    ))
+                })?;
+                o.checks = vec![check];
             }
             "--out" => o.out = PathBuf::from(value("--out")?),
             "--nx" => {
                 let v = value("--nx")?;
-                o.nx = v
-                    .parse()
-                    .ok()
-                    .filter(|&n: &usize| n >= 8)
-                    .ok_or(format!("--nx needs an integer >= 8, got '{v}'"))?;
+                o.settings.nx = v.parse().ok().filter(|&n: &usize| n >= 8).ok_or_else(|| {
+                    Error::Usage(format!("--nx needs an integer >= 8, got '{v}'"))
+                })?;
             }
-            other => return Err(format!("unknown argument '{other}' (see --help)")),
+            other => {
+                return Err(Error::Usage(format!(
+                    "unknown argument '{other}' (see --help)"
+                )));
+            }
         }
     }
     Ok(Some(o))
@@ -78,7 +104,7 @@ fn main() -> ExitCode {
     let opts = match parse() {
         Ok(Some(o)) => o,
         Ok(None) => {
-            println!("{HELP}");
+            println!("{}", help());
             return ExitCode::SUCCESS;
         }
         Err(e) => {
@@ -89,14 +115,11 @@ fn main() -> ExitCode {
     let mut rows: Vec<Row> = Vec::new();
     for c in &opts.checks {
         let t = Instant::now();
-        let result = match c.as_str() {
-            "fig1" => fig1::check(&fig1::Config::default(), Some(&opts.out)),
-            _ => fig2::check(opts.nx, Some(&opts.out)),
-        };
-        match result {
+        match (c.run)(&opts.settings, Some(&opts.out)) {
             Ok(r) => {
                 eprintln!(
-                    "{c}: {} rows in {:.1} s, outputs in {}",
+                    "{}: {} rows in {:.1} s, outputs in {}",
+                    c.name,
                     r.len(),
                     t.elapsed().as_secs_f64(),
                     opts.out.display()
@@ -104,7 +127,7 @@ fn main() -> ExitCode {
                 rows.extend(r);
             }
             Err(e) => {
-                eprintln!("error: {c}: {e}");
+                eprintln!("error: {}: {e}", c.name);
                 return ExitCode::from(2);
             }
         }
@@ -113,7 +136,7 @@ fn main() -> ExitCode {
     for (name, text) in [("checks.txt", &table), ("checks.json", &json)] {
         let path = opts.out.join(name);
         if let Err(e) = std::fs::write(&path, text) {
-            eprintln!("warning: {}: {e}", path.display());
+            eprintln!("warning: {}", Error::io(&path, e));
         }
     }
     if opts.json {

@@ -4,19 +4,27 @@
 //! Uses `plotters` with the bitmap backend and the pure-Rust `ab_glyph` text renderer; the
 //! font (DejaVu Sans) is embedded in the binary, so no system font library is needed.
 //!
-//! Nothing here panics on odd data: non-finite points are skipped (and break lines), points
-//! that a log axis cannot show are skipped, degenerate ranges are widened, and lines are
-//! clipped to the visible range before they reach the rasteriser.
+//! Axes, ticks, tick labels and clipping are plotters' own: linear axes are `f64` ranges, log
+//! axes `(lo..hi).log_scale()` (decade ticks; a log range is widened to whole decades when it
+//! holds fewer than two powers of ten, so that it has at least two labelled ticks), log tick
+//! labels are formatted by a mesh label formatter (`1e-3`), and every element is held inside
+//! the plotting area by plotters' drawing-area clamping (a line leaving the axes runs along
+//! their edge).
+//!
+//! Nothing here panics on odd data: non-finite points, and points that a log axis cannot show,
+//! are skipped (and break lines), markers outside the axes are not drawn, and degenerate ranges
+//! are widened.
 
-use std::fmt;
 use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::error::{Error, Result};
 
 /// The embedded font, registered with plotters under the family name `"sans-serif"`.
 const FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
@@ -110,38 +118,26 @@ pub struct Figure {
     pub cells: Vec<Cell>,
 }
 
-/// Any failure while rendering (bad figure layout, bad range, font or I/O error).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct PlotError(pub String);
-
-impl fmt::Display for PlotError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "plot error: {}", self.0)
-    }
-}
-
-impl std::error::Error for PlotError {}
-
-impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Error {
     fn from(e: DrawingAreaErrorKind<E>) -> Self {
-        PlotError(e.to_string())
+        Error::Plot(e.to_string())
     }
 }
 
-fn err<T>(msg: impl Into<String>) -> Result<T, PlotError> {
-    Err(PlotError(msg.into()))
+fn err<T>(msg: impl Into<String>) -> Result<T> {
+    Err(Error::Plot(msg.into()))
 }
 
 /// Registers the embedded font once per process.
-fn ensure_font() -> Result<(), PlotError> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+fn ensure_font() -> Result<()> {
+    static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
             plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES)
                 .map_err(|_| "the embedded DejaVuSans.ttf could not be parsed".to_string())
         })
         .clone()
-        .map_err(PlotError)
+        .map_err(Error::Plot)
 }
 
 /// Lower-left Pareto front of `points` (minimise both x and y), sorted by increasing x (and so
@@ -164,7 +160,7 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 }
 
 /// Renders `fig` to a PNG file at `path` (which must end in `.png`).
-pub fn render(fig: &Figure, path: &Path) -> Result<(), PlotError> {
+pub fn render(fig: &Figure, path: &Path) -> Result<()> {
     let ext_ok = path
         .extension()
         .and_then(|e| e.to_str())
@@ -172,6 +168,31 @@ pub fn render(fig: &Figure, path: &Path) -> Result<(), PlotError> {
     if !ext_ok {
         return err(format!("output path {} must end in .png", path.display()));
     }
+    let size = canvas(fig)?;
+    guarded(|| draw_figure(BitMapBackend::new(path, size).into_drawing_area(), fig))
+}
+
+/// Renders `fig` into memory: `(width, height, pixels)`, the pixels as RGB bytes row by row.
+pub fn render_rgb(fig: &Figure) -> Result<(u32, u32, Vec<u8>)> {
+    let (w, h) = canvas(fig)?;
+    let mut buf = vec![0u8; w as usize * h as usize * 3];
+    guarded(|| {
+        draw_figure(
+            BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area(),
+            fig,
+        )
+    })?;
+    Ok((w, h, buf))
+}
+
+/// A panic inside plotters becomes an error: it must not take down a long run.
+fn guarded(f: impl FnOnce() -> Result<()>) -> Result<()> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+        .unwrap_or_else(|_| err("plotters panicked while rendering"))
+}
+
+/// Checks the layout of `fig` and returns its size in pixels.
+fn canvas(fig: &Figure) -> Result<(u32, u32)> {
     if fig.rows == 0 || fig.cols == 0 {
         return err(format!("figure grid {}x{} is empty", fig.rows, fig.cols));
     }
@@ -187,47 +208,43 @@ pub fn render(fig: &Figure, path: &Path) -> Result<(), PlotError> {
     if cw < 80 || ch < 80 {
         return err(format!("cell size {cw}x{ch} px is too small (min 80x80)"));
     }
-    ensure_font()?;
-
-    let base = font_base(cw, ch);
-    let title_h = if fig.title.is_empty() {
-        0
-    } else {
-        (2.2 * base * 1.35).round() as u32
-    };
     let width = (cw as u64) * fig.cols as u64;
-    let height = (ch as u64) * fig.rows as u64 + title_h as u64;
+    let height = (ch as u64) * fig.rows as u64 + title_height(fig) as u64;
     if width > 30_000 || height > 30_000 || width * height > 100_000_000 {
         return err(format!("figure of {width}x{height} px is too large"));
     }
-    let (width, height) = (width as u32, height as u32);
+    Ok((width as u32, height as u32))
+}
 
-    // Plotters should not panic on sanitised input, but a panic inside a dependency must not
-    // take down a long figure-reproduction run either.
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let grid_area = if title_h > 0 {
-            let (top, rest) = root.split_vertically(title_h);
-            draw_centered_text(&top, &fig.title, base * 1.35)?;
-            rest
-        } else {
-            root.clone()
-        };
-        let cells = grid_area.split_evenly((fig.rows, fig.cols));
-        for (cell, area) in fig.cells.iter().zip(cells.iter()) {
-            match cell {
-                Cell::Chart(panel) => draw_panel(area, panel, base)?,
-                Cell::Scatter(sc) => draw_scatter(area, sc, base)?,
-            }
-        }
-        root.present()?;
-        Ok(())
-    }));
-    match result {
-        Ok(r) => r,
-        Err(_) => err("plotters panicked while rendering"),
+fn title_height(fig: &Figure) -> u32 {
+    if fig.title.is_empty() {
+        0
+    } else {
+        (2.2 * font_base(fig.cell_px.0, fig.cell_px.1) * 1.35).round() as u32
     }
+}
+
+fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<()> {
+    ensure_font()?;
+    let base = font_base(fig.cell_px.0, fig.cell_px.1);
+    root.fill(&WHITE)?;
+    let title_h = title_height(fig);
+    let grid_area = if title_h > 0 {
+        let (top, rest) = root.split_vertically(title_h);
+        draw_centered_text(&top, &fig.title, base * 1.35)?;
+        rest
+    } else {
+        root.clone()
+    };
+    let cells = grid_area.split_evenly((fig.rows, fig.cols));
+    for (cell, area) in fig.cells.iter().zip(cells.iter()) {
+        match cell {
+            Cell::Chart(panel) => draw_panel(area, panel, base)?,
+            Cell::Scatter(sc) => draw_scatter(area, sc, base)?,
+        }
+    }
+    root.present()?;
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -242,7 +259,7 @@ fn draw_centered_text<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
     size: f64,
-) -> Result<(), PlotError> {
+) -> Result<()> {
     let (w, h) = area.dim_in_pixel();
     let style = TextStyle::from((FONT, size).into_font())
         .color(&BLACK)
@@ -256,7 +273,7 @@ fn with_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     base: f64,
-) -> Result<DrawingArea<DB, Shift>, PlotError> {
+) -> Result<DrawingArea<DB, Shift>> {
     if title.is_empty() {
         return Ok(area.clone());
     }
@@ -267,110 +284,7 @@ fn with_title<DB: DrawingBackend>(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Ranges and ticks
-
-/// An axis after range resolution: range, labelled ticks, minor ticks and label format.
-#[derive(Clone, Debug)]
-struct Axis {
-    log: bool,
-    lo: f64,
-    hi: f64,
-    bold: Vec<f64>,
-    light: Vec<f64>,
-    fmt: TickFmt,
-}
-
-#[derive(Clone, Copy, Debug)]
-enum TickFmt {
-    /// Fixed number of decimals (linear axes).
-    Fixed(usize),
-    /// As many decimals as each value needs (log axes: values m * 10^k).
-    Shortest,
-    /// Scientific, `2.5e-4` (very large or very small ticks).
-    Sci,
-}
-
-impl Axis {
-    fn new(log: bool, lo: f64, hi: f64, len_px: u32, base: f64) -> Axis {
-        // About one label per 6 font sizes of axis length.
-        let target = ((len_px as f64 / (base * 6.0)).floor() as usize).clamp(2, 10);
-        let (bold, light, step) = if log {
-            log_ticks(lo, hi, target)
-        } else {
-            let (b, l, s) = linear_ticks(lo, hi, target);
-            (b, l, Some(s))
-        };
-        let fmt = tick_format(&bold, step);
-        Axis {
-            log,
-            lo,
-            hi,
-            bold,
-            light,
-            fmt,
-        }
-    }
-
-    fn label(&self, v: f64) -> String {
-        format_tick(v, self.fmt)
-    }
-
-    /// Coordinate used for clipping and for legend placement (log10 on log axes).
-    fn t(&self, v: f64) -> f64 {
-        if self.log { v.log10() } else { v }
-    }
-
-    fn t_inv(&self, t: f64) -> f64 {
-        if self.log { 10f64.powf(t) } else { t }
-    }
-
-    /// Whether a value can be placed on this axis at all.
-    fn valid(&self, v: f64) -> bool {
-        v.is_finite() && (!self.log || v > 0.0)
-    }
-
-    fn contains(&self, v: f64) -> bool {
-        let tol = (self.t(self.hi) - self.t(self.lo)).abs() * 1e-9;
-        let t = self.t(v);
-        self.valid(v) && t >= self.t(self.lo) - tol && t <= self.t(self.hi) + tol
-    }
-}
-
-/// The axis is its own plotters coordinate: linear or log10 mapping, with our own ticks
-/// (plotters' log ticks vanish on ranges without a power of ten inside).
-impl Ranged for Axis {
-    type FormatOption = DefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
-        let (t0, t1) = (self.t(self.lo), self.t(self.hi));
-        let len = limit.1 - limit.0;
-        let span = t1 - t0;
-        if len == 0 || span.is_nan() || span <= 0.0 {
-            return limit.0 + len / 2;
-        }
-        let f = (self.t(*v) - t0) / (t1 - t0);
-        if f.is_nan() {
-            return limit.0;
-        }
-        // Saturating: far-away values land far off-screen but never overflow.
-        let px = limit.0 as f64 + (len as f64 * f + if len > 0 { 1e-3 } else { -1e-3 });
-        let px = if len > 0 { px.floor() } else { px.ceil() };
-        px.clamp(-1e8, 1e8) as i32
-    }
-
-    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        if hint.weight().allow_light_points() {
-            self.light.clone()
-        } else {
-            self.bold.clone()
-        }
-    }
-
-    fn range(&self) -> std::ops::Range<f64> {
-        self.lo..self.hi
-    }
-}
+// Ranges
 
 /// Range from the data: finite values only (positive ones for log), a 5 % margin
 /// (in log space for log axes), degenerate ranges widened.
@@ -430,7 +344,7 @@ fn resolve_range(
     values: impl Iterator<Item = f64>,
     log: bool,
     what: &str,
-) -> Result<(f64, f64), PlotError> {
+) -> Result<(f64, f64)> {
     let Some((a, b)) = user else {
         return Ok(auto_range(values, log));
     };
@@ -458,265 +372,35 @@ fn resolve_range(
     }
 }
 
-/// "Nice" step (1, 2 or 5 times a power of ten) for about `target` intervals over `span`.
-fn nice_step(span: f64, target: usize) -> f64 {
-    let raw = span / target.max(1) as f64;
-    let p = 10f64.powf(raw.log10().floor());
-    let m = raw / p;
-    let nice = if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
+/// A log range widened to whole decades when it holds fewer than two powers of ten, so that
+/// plotters' decade ticks label at least two values.
+fn decades(lo: f64, hi: f64) -> (f64, f64) {
+    let (l, h) = (lo.log10(), hi.log10());
+    if h.floor() - l.ceil() >= 1.0 {
+        (lo, hi)
     } else {
-        10.0
-    };
-    nice * p
-}
-
-/// Linear ticks: (labelled, minor, step).
-fn linear_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, Vec<f64>, f64) {
-    let span = hi - lo;
-    if !span.is_finite() || span <= 0.0 {
-        return (
-            vec![lo, hi].into_iter().filter(|v| v.is_finite()).collect(),
-            vec![],
-            1.0,
-        );
-    }
-    let step = nice_step(span, target);
-    if !(step.is_finite() && step > 0.0) {
-        return (vec![lo, hi], vec![], span);
-    }
-    let mantissa = (step / 10f64.powf(step.log10().floor())).round();
-    let minor_step = step / if mantissa == 2.0 { 4.0 } else { 5.0 };
-    let ticks = |s: f64| -> Vec<f64> {
-        let mut v = Vec::new();
-        let k0 = (lo / s - 1e-9).ceil();
-        let mut k = k0;
-        while v.len() < 200 {
-            let x = k * s;
-            if x > hi + s * 1e-9 {
-                break;
-            }
-            v.push(if x.abs() < s * 1e-9 { 0.0 } else { x });
-            k += 1.0;
-        }
-        v
-    };
-    (ticks(step), ticks(minor_step), step)
-}
-
-/// Log ticks: (labelled, minor, step for the labels if they are linear-spaced).
-fn log_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, Vec<f64>, Option<f64>) {
-    let (l0, l1) = (lo.log10(), hi.log10());
-    let span = l1 - l0;
-    let tol = span.abs() * 1e-9;
-    let inside = |v: f64| {
-        let l = v.log10();
-        l >= l0 - tol && l <= l1 + tol
-    };
-    let k0 = l0.floor() as i64 - 1;
-    let k1 = (l1.ceil() as i64 + 1).min(k0 + 700);
-    let with_mantissas = |ms: &[f64]| -> Vec<f64> {
-        let mut v = Vec::new();
-        for k in k0..=k1 {
-            for &m in ms {
-                let x = m * 10f64.powi(k as i32);
-                if x.is_finite() && x > 0.0 && inside(x) {
-                    v.push(x);
-                }
-            }
-        }
-        v
-    };
-    let decades = with_mantissas(&[1.0]);
-    // Decade labels are short: label up to 6 of them whatever the axis length.
-    let target = target.max(6);
-    if decades.len() >= 2 {
-        let stride = decades.len().div_ceil(target).max(1);
-        let bold: Vec<f64> = if span <= 2.2 && stride == 1 {
-            let b = with_mantissas(&[1.0, 2.0, 5.0]);
-            if b.len() <= target + 2 {
-                b
-            } else {
-                decades.clone()
-            }
-        } else {
-            // Keep every stride-th decade, anchored on 10^0 when present.
-            decades
-                .iter()
-                .copied()
-                .filter(|x| (x.log10().round() as i64).rem_euclid(stride as i64) == 0)
-                .collect()
-        };
-        let light = if stride == 1 && span <= 8.0 {
-            with_mantissas(&[2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
-        } else {
-            decades
-        };
-        return (bold, light, None);
-    }
-    // Less than about a decade: 1-2-5 mantissas, then all mantissas, then linear ticks.
-    let b = with_mantissas(&[1.0, 2.0, 5.0]);
-    if b.len() >= 3 {
-        return (
-            b,
-            with_mantissas(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]),
-            None,
-        );
-    }
-    let b = with_mantissas(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
-    if b.len() >= 3 {
-        return (b, vec![], None);
-    }
-    let (b, l, s) = linear_ticks(lo, hi, target.min(5));
-    let b: Vec<f64> = b.into_iter().filter(|&x| x > 0.0).collect();
-    (b, l.into_iter().filter(|&x| x > 0.0).collect(), Some(s))
-}
-
-/// Chooses one label format for a whole axis.
-fn tick_format(ticks: &[f64], step: Option<f64>) -> TickFmt {
-    let max = ticks.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let min_nz = ticks
-        .iter()
-        .filter(|v| **v != 0.0)
-        .fold(f64::INFINITY, |m, v| m.min(v.abs()));
-    if max >= 1e5 || (min_nz.is_finite() && min_nz < 1e-3) {
-        return TickFmt::Sci;
-    }
-    match step {
-        Some(s) if s > 0.0 && s.is_finite() => TickFmt::Fixed(decimals_for(s)),
-        _ => TickFmt::Shortest,
+        let (l, h) = (l.floor(), h.ceil().max(l.floor() + 1.0));
+        (
+            10f64.powf(l).max(f64::MIN_POSITIVE),
+            10f64.powf(h).min(f64::MAX),
+        )
     }
 }
 
-/// Decimals needed to print multiples of `step` (1, 2 or 5 times a power of ten).
-fn decimals_for(step: f64) -> usize {
-    (-(step.abs().log10() + 1e-9).floor()).clamp(0.0, 12.0) as usize
+/// Whether a value can be placed on a (log) axis.
+fn valid(v: f64, log: bool) -> bool {
+    v.is_finite() && (!log || v > 0.0)
 }
 
-fn format_tick(v: f64, fmt: TickFmt) -> String {
-    let v = if v == 0.0 { 0.0 } else { v }; // no "-0"
-    match fmt {
-        TickFmt::Fixed(d) => format!("{:.*}", d.min(12), v),
-        TickFmt::Shortest if v == 0.0 => "0".into(),
-        TickFmt::Shortest => format!("{:.*}", decimals_for(v), v),
-        TickFmt::Sci if v == 0.0 => "0".into(),
-        TickFmt::Sci => {
-            let s = format!("{v:.3e}");
-            match s.split_once('e') {
-                Some((m, e)) => {
-                    let m = if m.contains('.') {
-                        m.trim_end_matches('0').trim_end_matches('.')
-                    } else {
-                        m
-                    };
-                    format!("{m}e{e}")
-                }
-                None => s,
-            }
-        }
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Clipping
-
-/// Splits a polyline into runs that lie inside the axes' box, clipping segments at its edges
-/// (in log space for log axes). Invalid points (non-finite, non-positive on a log axis) break
-/// the line.
-fn clip_polyline(points: &[(f64, f64)], xa: &Axis, ya: &Axis) -> Vec<Vec<(f64, f64)>> {
-    let (x0, x1) = (xa.t(xa.lo), xa.t(xa.hi));
-    let (y0, y1) = (ya.t(ya.lo), ya.t(ya.hi));
-    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut cur: Vec<(f64, f64)> = Vec::new();
-    let mut prev: Option<(f64, f64)> = None; // previous valid point, transformed
-    let to_data = |p: (f64, f64)| (xa.t_inv(p.0), ya.t_inv(p.1));
-    let flush = |cur: &mut Vec<(f64, f64)>, runs: &mut Vec<Vec<(f64, f64)>>| {
-        if !cur.is_empty() {
-            runs.push(std::mem::take(cur));
-        }
-    };
-    for &(x, y) in points {
-        if !xa.valid(x) || !ya.valid(y) {
-            flush(&mut cur, &mut runs);
-            prev = None;
-            continue;
-        }
-        let p = (xa.t(x), ya.t(y));
-        match prev {
-            None => {
-                if p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1 {
-                    cur.push((x, y));
-                }
-            }
-            Some(q) => match liang_barsky(q, p, (x0, x1), (y0, y1)) {
-                Some((t0, t1)) => {
-                    let at = |t: f64| (q.0 + t * (p.0 - q.0), q.1 + t * (p.1 - q.1));
-                    if t0 > 0.0 || cur.is_empty() {
-                        flush(&mut cur, &mut runs);
-                        cur.push(to_data(at(t0)));
-                    }
-                    if t1 < 1.0 {
-                        cur.push(to_data(at(t1)));
-                        flush(&mut cur, &mut runs);
-                    } else {
-                        cur.push((x, y));
-                    }
-                }
-                None => flush(&mut cur, &mut runs),
-            },
-        }
-        prev = Some(p);
-    }
-    flush(&mut cur, &mut runs);
-    runs
-}
-
-/// Parameter interval `[t0, t1]` of the segment `p + t (q - p)` inside the box, if any.
-fn liang_barsky(
-    p: (f64, f64),
-    q: (f64, f64),
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> Option<(f64, f64)> {
-    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-    let mut t0 = 0.0f64;
-    let mut t1 = 1.0f64;
-    for (pk, qk) in [
-        (-dx, p.0 - xr.0),
-        (dx, xr.1 - p.0),
-        (-dy, p.1 - yr.0),
-        (dy, yr.1 - p.1),
-    ] {
-        if pk == 0.0 {
-            if qk < 0.0 {
-                return None;
-            }
-        } else {
-            let r = qk / pk;
-            if !r.is_finite() {
-                return None;
-            }
-            if pk < 0.0 {
-                t0 = t0.max(r);
-            } else {
-                t1 = t1.min(r);
-            }
-            if t0 > t1 {
-                return None;
-            }
-        }
-    }
-    Some((t0, t1))
+/// Tick labels of log axes: `1e-3`, `2e0`, ... (linear axes keep plotters' own labels).
+fn log_label(v: &f64) -> String {
+    format!("{v:e}")
 }
 
 // ---------------------------------------------------------------------------------------------
 // Chart panels
 
-/// Label-area and margin sizes for a cell with base font `base`.
+/// Margin and label-area sizes (px) of a panel with base font `base`.
 struct Frame {
     margin: u32,
     x_label: u32,
@@ -731,64 +415,80 @@ fn frame(base: f64) -> Frame {
     }
 }
 
-/// Width of the y label area: the widest tick label, tick marks, and the rotated axis title.
-fn y_label_width<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    ya: &Axis,
-    base: f64,
-    desc: bool,
-) -> u32 {
-    let style = TextStyle::from((FONT, base * TICK_SCALE).into_font());
-    let widest = ya
-        .bold
-        .iter()
-        .map(|&v| {
-            area.estimate_text_size(&ya.label(v), &style)
-                .map(|(w, _)| w)
-                .unwrap_or(0)
-        })
-        .max()
-        .unwrap_or(0);
-    widest + (base * if desc { 2.3 } else { 0.8 }).round() as u32
+/// About one tick label per 6 font sizes of axis length.
+fn label_count(len_px: u32, base: f64) -> usize {
+    ((len_px as f64 / (base * 6.0)).floor() as usize).clamp(2, 10)
 }
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     base: f64,
-) -> Result<(), PlotError> {
+) -> Result<()> {
     let area = with_title(area, &panel.title, base)?;
     let all = || panel.series.iter().flat_map(|s| s.points.iter().copied());
     let (xlo, xhi) = resolve_range(panel.x_range, all().map(|p| p.0), panel.log_x, "x")?;
     let (ylo, yhi) = resolve_range(panel.y_range, all().map(|p| p.1), panel.log_y, "y")?;
-    let mut fr = frame(base);
-    let (w, h) = area.dim_in_pixel();
-    let plot_h = h.saturating_sub(2 * fr.margin + fr.x_label).max(1);
-    let ya = Axis::new(panel.log_y, ylo, yhi, plot_h, base * 0.7);
-    fr.y_label = y_label_width(&area, &ya, base, !panel.y_label.is_empty());
-    let plot_w = w.saturating_sub(2 * fr.margin + fr.y_label).max(1);
-    let xa = Axis::new(panel.log_x, xlo, xhi, plot_w, base);
+    let log = |on: bool, lo: f64, hi: f64| if on { decades(lo, hi) } else { (lo, hi) };
+    let (xlo, xhi) = log(panel.log_x, xlo, xhi);
+    let (ylo, yhi) = log(panel.log_y, ylo, yhi);
+    let (x, y) = (xlo..xhi, ylo..yhi);
+    match (panel.log_x, panel.log_y) {
+        (false, false) => draw_chart(&area, panel, base, x, y),
+        (true, false) => draw_chart(&area, panel, base, x.log_scale(), y),
+        (false, true) => draw_chart(&area, panel, base, x, y.log_scale()),
+        (true, true) => draw_chart(&area, panel, base, x.log_scale(), y.log_scale()),
+    }
+}
 
-    let mut chart = ChartBuilder::on(&area)
+/// Draws the chart of `panel` on the axes `x` and `y` (linear `f64` ranges or log scales).
+fn draw_chart<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    base: f64,
+    x: X,
+    y: Y,
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let fr = frame(base);
+    let mut chart = ChartBuilder::on(area)
         .margin(fr.margin)
         .x_label_area_size(fr.x_label)
         .y_label_area_size(fr.y_label)
-        .build_cartesian_2d(xa.clone(), ya.clone())?;
-
-    let xfmt = |v: &f64| xa.label(*v);
-    let yfmt = |v: &f64| ya.label(*v);
-    chart
-        .configure_mesh()
-        .x_desc(panel.x_label.as_str())
+        .build_cartesian_2d(x, y)?;
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let inside = |&(x, y): &(f64, f64)| {
+        valid(x, panel.log_x)
+            && valid(y, panel.log_y)
+            && x >= xr.start.min(xr.end)
+            && x <= xr.start.max(xr.end)
+            && y >= yr.start.min(yr.end)
+            && y <= yr.start.max(yr.end)
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
-        .x_label_formatter(&xfmt)
-        .y_label_formatter(&yfmt)
+        .x_labels(label_count((px.end - px.start).unsigned_abs(), base))
+        .y_labels(label_count((py.end - py.start).unsigned_abs(), base * 0.7))
         .label_style((FONT, base * TICK_SCALE))
         .axis_desc_style((FONT, base))
         .bold_line_style(BLACK.mix(0.18))
         .light_line_style(BLACK.mix(0.06))
-        .axis_style(BLACK.stroke_width(1))
-        .draw()?;
+        .axis_style(BLACK.stroke_width(1));
+    if panel.log_x {
+        mesh.x_label_formatter(&log_label);
+    }
+    if panel.log_y {
+        mesh.y_label_formatter(&log_label);
+    }
+    mesh.draw()?;
 
     let lw = ((base / 8.0).round() as u32).max(2);
     let r = ((base * 0.28).round() as i32).max(3);
@@ -797,12 +497,14 @@ fn draw_panel<DB: DrawingBackend>(
     for s in &panel.series {
         let c = palette(s.colour);
         let line_style = c.stroke_width(lw);
-        // Draw lines (clipped), then markers (only those inside the axes).
+        // Lines break at points an axis cannot show; plotters holds them inside the axes.
         if matches!(s.style, Style::Line | Style::LineMarkers | Style::Dashed) {
-            for run in clip_polyline(&s.points, &xa, &ya)
-                .into_iter()
-                .filter(|r| r.len() >= 2)
-            {
+            let runs = s
+                .points
+                .split(|&(x, y)| !valid(x, panel.log_x) || !valid(y, panel.log_y))
+                .filter(|r| r.len() >= 2);
+            for run in runs {
+                let run = run.iter().copied();
                 if s.style == Style::Dashed {
                     chart.draw_series(DashedLineSeries::new(
                         run,
@@ -816,13 +518,8 @@ fn draw_panel<DB: DrawingBackend>(
             }
         }
         if matches!(s.style, Style::Markers | Style::LineMarkers) {
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|p| xa.contains(p.0) && ya.contains(p.1))
-                .collect();
-            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, r, c.filled())))?;
+            let pts = s.points.iter().copied().filter(|p| inside(p));
+            chart.draw_series(pts.map(|p| Circle::new(p, r, c.filled())))?;
         }
         if panel.legend && !s.label.is_empty() {
             // The legend entry hangs on an empty series, so a series with nothing visible
@@ -866,9 +563,29 @@ fn draw_panel<DB: DrawingBackend>(
     }
 
     if any_label {
+        // The corner of the axes that holds the fewest data points.
+        let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
+        let points = panel.series.iter().flat_map(|s| s.points.iter().copied());
+        for p in points.filter(|p| inside(p)) {
+            let (bx, by) = chart.backend_coord(&p);
+            let u = (bx - px.start) as f64 / (px.end - px.start).max(1) as f64;
+            let v = (py.end - by) as f64 / (py.end - py.start).max(1) as f64;
+            let (upper, lower) = (v > 0.55, v < 0.45);
+            counts[0] += usize::from(u > 0.45 && upper);
+            counts[1] += usize::from(u < 0.55 && upper);
+            counts[2] += usize::from(u > 0.5 && lower);
+            counts[3] += usize::from(u <= 0.5 && lower);
+        }
+        let corners = [
+            SeriesLabelPosition::UpperRight,
+            SeriesLabelPosition::UpperLeft,
+            SeriesLabelPosition::LowerRight,
+            SeriesLabelPosition::LowerLeft,
+        ];
+        let best = (1..4).fold(0, |b, i| if counts[i] < counts[b] { i } else { b });
         chart
             .configure_series_labels()
-            .position(legend_position(panel, &xa, &ya))
+            .position(corners[best].clone())
             .margin((base * 0.6).round() as u32)
             .legend_area_size((base * 2.8).round() as u32)
             .label_font((FONT, base * 0.85))
@@ -879,51 +596,6 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The corner of the axes holding the fewest data points (the legend goes there).
-fn legend_position(panel: &Panel, xa: &Axis, ya: &Axis) -> SeriesLabelPosition {
-    let (x0, x1) = (xa.t(xa.lo), xa.t(xa.hi));
-    let (y0, y1) = (ya.t(ya.lo), ya.t(ya.hi));
-    // counts for upper-right, upper-left, lower-right, lower-left
-    let mut counts = [0usize; 4];
-    for s in &panel.series {
-        for &(x, y) in &s.points {
-            if !xa.contains(x) || !ya.contains(y) {
-                continue;
-            }
-            let u = (xa.t(x) - x0) / (x1 - x0);
-            let v = (ya.t(y) - y0) / (y1 - y0);
-            let right = u > 0.5;
-            let upper = v > 0.55;
-            let lower = v < 0.45;
-            if u > 0.45 && upper {
-                counts[0] += 1;
-            }
-            if u < 0.55 && upper {
-                counts[1] += 1;
-            }
-            if right && lower {
-                counts[2] += 1;
-            }
-            if !right && lower {
-                counts[3] += 1;
-            }
-        }
-    }
-    let order = [
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::LowerRight,
-        SeriesLabelPosition::LowerLeft,
-    ];
-    let mut best = 0;
-    for i in 1..4 {
-        if counts[i] < counts[best] {
-            best = i;
-        }
-    }
-    order[best].clone()
-}
-
 // ---------------------------------------------------------------------------------------------
 // Scatter panels
 
@@ -931,24 +603,15 @@ fn draw_scatter<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     sc: &Scatter,
     base: f64,
-) -> Result<(), PlotError> {
+) -> Result<()> {
     let area = with_title(area, &sc.title, base)?;
     let (xlo, xhi) = resolve_range(Some(sc.x_range), std::iter::empty(), false, "scatter x")?;
     let (ylo, yhi) = resolve_range(Some(sc.y_range), std::iter::empty(), false, "scatter y")?;
     let (w, h) = area.dim_in_pixel();
-    let mut fr = Frame {
+    let fr = Frame {
         x_label: (base * 1.9).round() as u32,
         ..frame(base)
     };
-    // Ticks only need a rough length here; the label width depends on them.
-    let guess = Axis::new(
-        false,
-        ylo,
-        yhi,
-        h.saturating_sub(2 * fr.margin + fr.x_label).max(1),
-        base * 0.7,
-    );
-    fr.y_label = y_label_width(&area, &guess, base, false);
 
     // Equal aspect: shrink the plotting box along one direction and centre it.
     let avail_w = w.saturating_sub(2 * fr.margin + fr.y_label).max(1) as f64;
@@ -963,9 +626,6 @@ fn draw_scatter<DB: DrawingBackend>(
     };
     let ex = (avail_w - pw).max(0.0).round() as u32;
     let ey = (avail_h - ph).max(0.0).round() as u32;
-    let xa = Axis::new(false, xlo, xhi, pw.max(1.0) as u32, base);
-    let ya = Axis::new(false, ylo, yhi, ph.max(1.0) as u32, base * 0.7);
-
     let mut chart = ChartBuilder::on(&area)
         .margin_left(fr.margin + ex / 2)
         .margin_right(fr.margin + ex - ex / 2)
@@ -973,13 +633,11 @@ fn draw_scatter<DB: DrawingBackend>(
         .margin_bottom(fr.margin + ey - ey / 2)
         .x_label_area_size(fr.x_label)
         .y_label_area_size(fr.y_label)
-        .build_cartesian_2d(xa.clone(), ya.clone())?;
-    let xfmt = |v: &f64| xa.label(*v);
-    let yfmt = |v: &f64| ya.label(*v);
+        .build_cartesian_2d(xlo..xhi, ylo..yhi)?;
     chart
         .configure_mesh()
-        .x_label_formatter(&xfmt)
-        .y_label_formatter(&yfmt)
+        .x_labels(label_count(pw.max(1.0) as u32, base))
+        .y_labels(label_count(ph.max(1.0) as u32, base * 0.7))
         .label_style((FONT, base * TICK_SCALE))
         .bold_line_style(BLACK.mix(0.12))
         .light_line_style(TRANSPARENT)
@@ -1036,47 +694,16 @@ mod tests {
         assert!(resolve_range(Some((1.0, f64::NAN)), std::iter::empty(), false, "x").is_err());
         assert!(resolve_range(Some((0.0, 1.0)), std::iter::empty(), true, "x").is_err());
         assert_eq!(
-            resolve_range(Some((2.0, 1.0)), std::iter::empty(), false, "x"),
-            Ok((1.0, 2.0))
+            resolve_range(Some((2.0, 1.0)), std::iter::empty(), false, "x").unwrap(),
+            (1.0, 2.0)
         );
     }
 
     #[test]
-    fn ticks() {
-        let (b, _, s) = linear_ticks(0.0, 1.0, 5);
-        assert_eq!(s, 0.2);
-        assert_eq!(b.len(), 6);
-        let (b, _, _) = log_ticks(1e-4, 1.0, 6);
-        assert!(b.contains(&1e-4) && b.contains(&1.0));
-        let (b, _, _) = log_ticks(2.0, 8.0, 6);
-        assert!(b.len() >= 3, "{b:?}");
-        let (b, _, _) = log_ticks(2.1, 2.9, 6);
-        assert!(b.len() >= 2, "{b:?}");
-        assert_eq!(format_tick(1e-5, TickFmt::Sci), "1e-5");
-        assert_eq!(format_tick(2.5e6, TickFmt::Sci), "2.5e6");
-        assert_eq!(format_tick(0.30000000000000004, TickFmt::Fixed(1)), "0.3");
-    }
-
-    #[test]
-    fn clipping() {
-        let xa = Axis::new(false, 0.0, 1.0, 100, 10.0);
-        let ya = Axis::new(false, 0.0, 1.0, 100, 10.0);
-        let runs = clip_polyline(
-            &[
-                (-1.0, 0.5),
-                (0.5, 0.5),
-                (2.0, 0.5),
-                (f64::NAN, 0.0),
-                (0.2, 0.2),
-                (0.3, 0.3),
-            ],
-            &xa,
-            &ya,
-        );
-        assert_eq!(runs.len(), 2);
-        assert_eq!(runs[0], vec![(0.0, 0.5), (0.5, 0.5), (1.0, 0.5)]);
-        assert_eq!(runs[1], vec![(0.2, 0.2), (0.3, 0.3)]);
-        let runs = clip_polyline(&[(-1e300, -1e300), (1e300, 1e300)], &xa, &ya);
-        assert_eq!(runs.len(), 1);
+    fn log_ranges_hold_two_decades() {
+        assert_eq!(decades(2.0, 8.0), (1.0, 10.0));
+        assert_eq!(decades(0.5, 5.0), (0.1, 10.0));
+        assert_eq!(decades(0.5, 20.0), (0.5, 20.0));
+        assert_eq!(log_label(&1e-3), "1e-3");
     }
 }

@@ -43,7 +43,7 @@ pub struct Row {
     pub check: String,
     /// The scheme label (or a pair such as `gsph1-linear/sph`).
     pub scheme: String,
-    /// The paper's (or the issue's) claim the row tests, in words.
+    /// The claim the row tests, in words: the paper's, or a measured property of the scene.
     pub claim: String,
     /// What was measured.
     pub metric: String,
@@ -216,11 +216,7 @@ pub fn assert_all(rows: &[Row]) {
 }
 
 /// Writes a CSV file: a header line and rows of numbers.
-pub fn write_csv(
-    path: &std::path::Path,
-    header: &[&str],
-    rows: &[Vec<f64>],
-) -> std::io::Result<()> {
+pub fn write_csv(path: &std::path::Path, header: &[&str], rows: &[Vec<f64>]) -> crate::Result<()> {
     let mut s = header.join(",");
     s.push('\n');
     for r in rows {
@@ -228,7 +224,7 @@ pub fn write_csv(
         s.push_str(&line.join(","));
         s.push('\n');
     }
-    std::fs::write(path, s)
+    std::fs::write(path, s).map_err(|e| crate::Error::io(path, e))
 }
 
 #[cfg(test)]

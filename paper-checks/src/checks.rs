@@ -1,0 +1,51 @@
+//! The table of checks the binary runs: one entry per figure of the paper.
+
+use std::path::Path;
+
+use crate::error::Result;
+use crate::report::Row;
+use crate::{fig1, fig2};
+
+/// Settings shared by the checks (from the command line).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Settings {
+    /// Fig. 2 resolution: upper-layer columns.
+    pub nx: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            nx: fig2::NX_DEFAULT,
+        }
+    }
+}
+
+/// One figure: its name (`--check <name>`), what it runs, and the run itself, which writes its
+/// CSV and PNG files into the folder (if given) and returns its rows.
+pub struct Check {
+    pub name: &'static str,
+    /// Help text, one or more lines.
+    pub about: &'static str,
+    pub run: fn(&Settings, Option<&Path>) -> Result<Vec<Row>>,
+}
+
+/// Every check, in the order the binary runs them.
+pub static CHECKS: [Check; 2] = [
+    Check {
+        name: "fig1",
+        about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
+                1:2 and 1:10; standard SPH, CW03, I02 GSPH linear/cubic)",
+        run: |_, out| fig1::check(&fig1::Config::default(), out),
+    },
+    Check {
+        name: "fig2",
+        about: "perturbation damping test of section 3.2 to 4 t_sc",
+        run: |s, out| fig2::check(s.nx, out),
+    },
+];
+
+/// The check called `name`.
+pub fn find(name: &str) -> Option<&'static Check> {
+    CHECKS.iter().find(|c| c.name == name)
+}

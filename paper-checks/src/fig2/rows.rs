@@ -1,0 +1,125 @@
+//! The claims of Fig. 2 as rows: the runs against the [`thresholds`](super::thresholds).
+
+use super::scene::SchemeRun;
+use super::thresholds;
+use crate::report::{Cmp, Row};
+
+/// The rows of Fig. 2 from the runs.
+pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
+    use thresholds::*;
+    let mut out = Vec::new();
+    let sphs: Vec<&SchemeRun> = runs
+        .iter()
+        .filter(|r| r.label == "sph" || r.label == "sph-eq10")
+        .collect();
+    for r in runs {
+        let d = &r.run;
+        let name = r.label.as_str();
+        let n_tag = format!("N={}", d.n);
+        match name {
+            "sph" | "sph-eq10" | "cw03" | "cw03-gauss" | "sph-gauss" => {
+                // The Gaussian-kernel variants are diagnostics (kernel dependence, see the
+                // module docs): reported, not asserted.
+                let diagnostic = name.ends_with("-gauss");
+                out.push(Row::new(
+                    "fig2",
+                    name,
+                    match name {
+                        "sph" => "SPH (grad-h) damps the interface (ratio < 0.2 before 3.2 t_sc)",
+                        "sph-eq10" => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
+                        "cw03" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
+                        "cw03-gauss" => {
+                            "diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)"
+                        }
+                        _ => "diagnostic: standard SPH with the Gaussian kernel (eta 1.5)",
+                    },
+                    format!("first t/t_sc with ratio < {SPH_LOW} ({n_tag})"),
+                    d.first_below(SPH_LOW),
+                    if diagnostic {
+                        Cmp::Info
+                    } else {
+                        Cmp::Below(SPH_LOW_BY)
+                    },
+                ));
+            }
+            _ => {
+                out.push(Row::new(
+                    "fig2",
+                    name,
+                    "I02 GSPH keeps the perturbation at 2.7 t_sc",
+                    format!("ratio at 2.7 t_sc ({n_tag})"),
+                    d.ratio_at(2.7),
+                    Cmp::Above(GSPH_AT_2_7),
+                ));
+                out.push(Row::new(
+                    "fig2",
+                    name,
+                    "I02 GSPH keeps the perturbation at 4 t_sc",
+                    format!("ratio at 4.0 t_sc ({n_tag})"),
+                    d.ratio_at(4.0),
+                    Cmp::Above(GSPH_AT_4),
+                ));
+                out.push(Row::new(
+                    "fig2",
+                    name,
+                    "I02 GSPH's interface never inverts",
+                    "min ratio over 0-4 t_sc",
+                    d.min_ratio(),
+                    Cmp::Above(0.0),
+                ));
+                for s in &sphs {
+                    out.push(Row::new(
+                        "fig2",
+                        format!("{name} - {}", s.label),
+                        "at 2.7 t_sc I02 GSPH's ratio exceeds SPH's by 0.5",
+                        "ratio difference at 2.7 t_sc",
+                        d.ratio_at(2.7) - s.run.ratio_at(2.7),
+                        Cmp::Above(GAP_AT_2_7),
+                    ));
+                }
+            }
+        }
+        for t in [1.3, 2.7, 4.0] {
+            if name.starts_with("gsph") && t != 1.3 {
+                continue; // asserted above
+            }
+            out.push(Row::new(
+                "fig2",
+                name,
+                "interface amplitude (paper Fig. 2: damped by 4 t_sc in SPH, kept in GSPH)",
+                format!("ratio at {t} t_sc"),
+                d.ratio_at(t),
+                Cmp::Info,
+            ));
+        }
+        out.push(Row::new(
+            "fig2",
+            name,
+            "first sign change of the interface amplitude",
+            "first zero crossing (t/t_sc; inf = none)",
+            d.first_zero(),
+            Cmp::Info,
+        ));
+        out.push(Row::new(
+            "fig2",
+            name,
+            format!(
+                "kinetic energy that appears (at 1.3 / 2.7: {} / {})",
+                crate::report::fmt_num(d.kinetic_at(1.3)),
+                crate::report::fmt_num(d.kinetic_at(2.7))
+            ),
+            "kinetic energy at 4 t_sc",
+            d.kinetic_at(4.0),
+            Cmp::Info,
+        ));
+        out.push(Row::new(
+            "fig2",
+            name,
+            format!("cost ({} steps)", d.steps),
+            "wall-clock s",
+            d.wall_s,
+            Cmp::Info,
+        ));
+    }
+    out
+}
