@@ -19,7 +19,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::ranged1d::{AsRangedCoord, BoldPoints, Ranged, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -403,21 +403,76 @@ fn log_label(v: &f64) -> String {
 /// Margin and label-area sizes (px) of a panel with base font `base`.
 struct Frame {
     margin: u32,
+    /// Top and bottom margin.
+    margin_y: u32,
     x_label: u32,
     y_label: u32,
 }
 
 fn frame(base: f64) -> Frame {
+    let margin = (base * 0.8).round() as u32;
     Frame {
-        margin: (base * 0.8).round() as u32,
+        margin,
+        margin_y: margin,
         x_label: (base * 3.0).round() as u32,
         y_label: (base * 5.0).round() as u32,
     }
 }
 
-/// About one tick label per 6 font sizes of axis length.
+/// At most one tick label per 4 (reduced) font sizes of axis length (y axes).
 fn label_count(len_px: u32, base: f64) -> usize {
-    ((len_px as f64 / (base * 6.0)).floor() as usize).clamp(2, 10)
+    ((len_px as f64 / (base * 4.0)).floor() as usize).clamp(3, 10)
+}
+
+/// At most one tick label per 4 font sizes of axis length (x axes).
+fn label_count_x(len_px: u32, base: f64) -> usize {
+    ((len_px as f64 / (base * 4.0)).floor() as usize).clamp(2, 12)
+}
+
+/// Width of the y label area: the widest of plotters' own y tick labels (they depend on the
+/// plotting height only, which a probe chart with `fr` already has), and the axis title.
+fn y_label_width<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    fr: &Frame,
+    x: X,
+    y: Y,
+    log_y: bool,
+    desc: &str,
+    base: f64,
+) -> Result<u32>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let probe = ChartBuilder::on(area)
+        .margin_left(fr.margin)
+        .margin_right(fr.margin)
+        .margin_top(fr.margin_y)
+        .margin_bottom(fr.margin_y)
+        .x_label_area_size(fr.x_label)
+        .y_label_area_size(fr.y_label)
+        .build_cartesian_2d(x, y)?;
+    let (_, py) = probe.plotting_area().get_pixel_range();
+    let spec = probe.as_coord_spec().y_spec();
+    let style = TextStyle::from((FONT, base * TICK_SCALE).into_font());
+    let n = label_count((py.end - py.start).unsigned_abs(), base * 0.7);
+    let widest = spec
+        .key_points(BoldPoints(n))
+        .iter()
+        .map(|v| {
+            let text = if log_y {
+                log_label(v)
+            } else {
+                spec.format_ext(v)
+            };
+            area.estimate_text_size(&text, &style).map_or(0, |(w, _)| w)
+        })
+        .max()
+        .unwrap_or(0);
+    let room = if desc.is_empty() { 0.8 } else { 2.3 };
+    Ok(widest + (base * room).round() as u32)
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -451,12 +506,23 @@ fn draw_chart<DB, X, Y>(
 ) -> Result<()>
 where
     DB: DrawingBackend,
-    X: AsRangedCoord<Value = f64>,
-    Y: AsRangedCoord<Value = f64>,
+    X: AsRangedCoord<Value = f64> + Clone,
+    Y: AsRangedCoord<Value = f64> + Clone,
     X::CoordDescType: ValueFormatter<f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
-    let fr = frame(base);
+    let mut fr = frame(base);
+    let n_x = |w: u32| label_count_x(w, base);
+    let n_y = |h: u32| label_count(h, base * 0.7);
+    fr.y_label = y_label_width(
+        area,
+        &fr,
+        x.clone(),
+        y.clone(),
+        panel.log_y,
+        &panel.y_label,
+        base,
+    )?;
     let mut chart = ChartBuilder::on(area)
         .margin(fr.margin)
         .x_label_area_size(fr.x_label)
@@ -475,8 +541,8 @@ where
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
-        .x_labels(label_count((px.end - px.start).unsigned_abs(), base))
-        .y_labels(label_count((py.end - py.start).unsigned_abs(), base * 0.7))
+        .x_labels(n_x((px.end - px.start).unsigned_abs()))
+        .y_labels(n_y((py.end - py.start).unsigned_abs()))
         .label_style((FONT, base * TICK_SCALE))
         .axis_desc_style((FONT, base))
         .bold_line_style(BLACK.mix(0.18))
@@ -503,8 +569,19 @@ where
                 .points
                 .split(|&(x, y)| !valid(x, panel.log_x) || !valid(y, panel.log_y))
                 .filter(|r| r.len() >= 2);
+            // Far-away values are held a few axis lengths out (plotters maps to i32 pixels).
+            let hold = |v: f64, r: &std::ops::Range<f64>, log: bool| {
+                let (lo, hi) = (r.start.min(r.end), r.start.max(r.end));
+                if log {
+                    v
+                } else {
+                    v.clamp(lo - 4.0 * (hi - lo), hi + 4.0 * (hi - lo))
+                }
+            };
             for run in runs {
-                let run = run.iter().copied();
+                let run = run
+                    .iter()
+                    .map(|&(x, y)| (hold(x, &xr, panel.log_x), hold(y, &yr, panel.log_y)));
                 if s.style == Style::Dashed {
                     chart.draw_series(DashedLineSeries::new(
                         run,
@@ -608,10 +685,11 @@ fn draw_scatter<DB: DrawingBackend>(
     let (xlo, xhi) = resolve_range(Some(sc.x_range), std::iter::empty(), false, "scatter x")?;
     let (ylo, yhi) = resolve_range(Some(sc.y_range), std::iter::empty(), false, "scatter y")?;
     let (w, h) = area.dim_in_pixel();
-    let fr = Frame {
+    let mut fr = Frame {
         x_label: (base * 1.9).round() as u32,
         ..frame(base)
     };
+    fr.y_label = y_label_width(&area, &fr, xlo..xhi, ylo..yhi, false, "", base)?;
 
     // Equal aspect: shrink the plotting box along one direction and centre it.
     let avail_w = w.saturating_sub(2 * fr.margin + fr.y_label).max(1) as f64;
@@ -636,7 +714,7 @@ fn draw_scatter<DB: DrawingBackend>(
         .build_cartesian_2d(xlo..xhi, ylo..yhi)?;
     chart
         .configure_mesh()
-        .x_labels(label_count(pw.max(1.0) as u32, base))
+        .x_labels(label_count_x(pw.max(1.0) as u32, base))
         .y_labels(label_count(ph.max(1.0) as u32, base * 0.7))
         .label_style((FONT, base * TICK_SCALE))
         .bold_line_style(BLACK.mix(0.12))

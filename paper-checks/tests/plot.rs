@@ -1,5 +1,7 @@
-//! Renders example figures and checks the PNG files. Set `PLOT_OUT_DIR` to also write them
-//! there for inspection (e.g. `PLOT_OUT_DIR=out cargo test --test plot`).
+//! Renders example figures and checks the PNG files, and checks rendered pixels: log axes map
+//! straight lines of log data to straight lines, and lines stay inside the axes. Set
+//! `PLOT_OUT_DIR` to also write the figures there for inspection (e.g.
+//! `PLOT_OUT_DIR=out cargo test --test plot`).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -308,6 +310,7 @@ fn bad_input_is_an_error_not_a_panic() {
         p.x_range = Some((-1.0, 10.0)); // non-positive on a log axis
     }
     assert!(render(&fig, &dir.join("bad_range.png")).is_err());
+    assert!(render_rgb(&fig).is_err());
     // All-NaN and degenerate data are fine.
     let panel = Panel {
         title: "nothing to see".into(),
@@ -344,4 +347,109 @@ fn bad_input_is_an_error_not_a_panic() {
     ));
     render(&fig, &path).unwrap();
     check_png(&path, 2_000);
+}
+
+/// The pixels of a one-panel figure with one vermillion (palette 1) series.
+fn pixels(panel: Panel) -> (u32, u32, Vec<u8>) {
+    let fig = Figure {
+        title: String::new(),
+        rows: 1,
+        cols: 1,
+        cell_px: (600, 400),
+        cells: vec![Cell::Chart(panel)],
+    };
+    if let Some(d) = std::env::var_os("PLOT_OUT_DIR") {
+        let name = format!("pixels_{}.png", fig.cells.len());
+        let _ = render(&fig, &PathBuf::from(d).join(name));
+    }
+    render_rgb(&fig).expect("renders")
+}
+
+fn is_series(px: &[u8]) -> bool {
+    let (r, g, b) = PALETTE[1];
+    px[0].abs_diff(r) < 40 && px[1].abs_diff(g) < 40 && px[2].abs_diff(b) < 40
+}
+
+/// Rows (top = 0) of the series' pixels in column `x`: their mean.
+fn series_row(w: u32, h: u32, buf: &[u8], x: u32) -> Option<f64> {
+    let rows: Vec<u32> = (0..h)
+        .filter(|&y| is_series(&buf[((y * w + x) * 3) as usize..][..3]))
+        .collect();
+    (!rows.is_empty()).then(|| rows.iter().sum::<u32>() as f64 / rows.len() as f64)
+}
+
+fn one_series(
+    points: Vec<(f64, f64)>,
+    log_y: bool,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+) -> Panel {
+    Panel {
+        title: String::new(),
+        x_label: "x".into(),
+        y_label: "y".into(),
+        log_x: false,
+        log_y,
+        x_range: Some(x_range),
+        y_range: Some(y_range),
+        series: vec![series("", points, Style::Line, 1)],
+        legend: false,
+    }
+}
+
+/// y = 10^x on a log y axis is a straight line in pixels; on a linear axis it is not.
+#[test]
+fn log_axis_maps_decades_evenly() {
+    let pts: Vec<(f64, f64)> = (0..=300)
+        .map(|i| i as f64 / 100.0)
+        .map(|x| (x, 10f64.powf(x)))
+        .collect();
+    let bend = |log_y: bool| {
+        let (w, h, buf) = pixels(one_series(pts.clone(), log_y, (0.0, 3.0), (1.0, 1000.0)));
+        let cols: Vec<u32> = (0..w)
+            .filter(|&x| series_row(w, h, &buf, x).is_some())
+            .collect();
+        assert!(
+            cols.len() > 100,
+            "the series is drawn ({} columns)",
+            cols.len()
+        );
+        let (a, b) = (cols[cols.len() / 10], cols[cols.len() * 9 / 10]);
+        let m = (a + b) / 2;
+        let row = |x| series_row(w, h, &buf, x).unwrap();
+        // Distance of the midpoint from the chord, in pixels.
+        (row(m) - 0.5 * (row(a) + row(b))).abs()
+    };
+    assert!(bend(true) < 3.0, "log axis: bend {} px", bend(true));
+    assert!(bend(false) > 30.0, "linear axis: bend {} px", bend(false));
+}
+
+/// A line far outside the x range is held inside the axes: no series pixel left of the
+/// y axis or below the x axis, and the visible part is drawn.
+#[test]
+fn lines_stay_inside_the_axes() {
+    let pts = vec![
+        (-1e300, 0.5),
+        (-100.0, 0.5),
+        (0.5, 0.5),
+        (100.0, 0.5),
+        (1e300, 0.5),
+    ];
+    let (w, h, buf) = pixels(one_series(pts, false, (0.0, 1.0), (0.0, 1.0)));
+    let dark = |x: u32, y: u32| {
+        buf[((y * w + x) * 3) as usize] < 60 && !is_series(&buf[((y * w + x) * 3) as usize..][..3])
+    };
+    // The y axis: the leftmost column that is dark over a third of the height.
+    let axis_x = (0..w)
+        .find(|&x| (0..h).filter(|&y| dark(x, y)).count() > h as usize / 3)
+        .expect("a y axis");
+    let cols: Vec<u32> = (0..w)
+        .filter(|&x| series_row(w, h, &buf, x).is_some())
+        .collect();
+    assert!(cols.len() as u32 > w / 2, "the visible part is drawn");
+    assert!(
+        cols[0] >= axis_x,
+        "series pixel at x = {} left of the axis at {axis_x}",
+        cols[0]
+    );
 }
