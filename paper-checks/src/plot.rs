@@ -12,8 +12,9 @@
 //! their edge).
 //!
 //! Nothing here panics on odd data: non-finite points, and points that a log axis cannot show,
-//! are skipped (and break lines), markers outside the axes are not drawn, and degenerate ranges
-//! are widened.
+//! are skipped (and break lines), markers outside the axes are not drawn, line points far
+//! outside a linear axis are held a few axis lengths out (plotters maps to `i32` pixels), and
+//! degenerate ranges are widened.
 
 use std::path::Path;
 use std::sync::OnceLock;

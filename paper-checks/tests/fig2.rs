@@ -37,11 +37,12 @@ fn fig2_claims_hold() {
     run(&TESTED, NX_DEFAULT);
 }
 
-/// The issue expects the simplest GSPH to damp like SPH. The library's `cw03` family (standard
-/// SPH's M4 kernel, η = 1.2) is asserted at N = 2520 in `fig2_claims_hold`; this checks it at
+/// "The simplest GSPH shows also the absence of the KHI in a density gradient" (CIN10 §3.3): it
+/// damps the interface like SPH. The library's `cw03` family (standard SPH's M4 kernel,
+/// η = 1.2) is asserted at N = 2520 in `fig2_claims_hold`; this checks it at
 /// the larger resolution, nx = 80 (N = 10080), and is expected to pass (measured: ratio < 0.2
 /// from 2.41 t_sc, 0.086 at 2.7 t_sc, −0.26 at 4 t_sc; with the Gaussian at η = 1.5, the
-/// variant `cw03-gauss`, CW03 did not damp: ratio ≈ 0.96 at 2.7 t_sc at N = 10080).
+/// variant `cw03-gauss`, CW03 does not damp: ratio ≈ 0.96 at 2.7 t_sc at N = 10080).
 /// About 25 s in release (991 steps), which would lengthen the default run by half, so ignored:
 /// `cargo test --release -p paper-checks --test fig2 -- --ignored cw03`.
 #[test]

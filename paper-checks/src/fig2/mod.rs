@@ -18,9 +18,9 @@
 //! has `a = nx` columns and `b` rows, the lower `c` columns and `d` rows with `c d = 2 a b`
 //! (exactly twice the number density), chosen to minimise the anisotropy of both lattices
 //! (see [`Layout`]; nx = 40 gives 40×21 above and 56×30 below, Δx/Δy = 1.05 and 1.07, N = 2520).
-//! Neither lattice is anisotropic (equal x-spacing in both layers would make the dense lattice
-//! 2:1); the two lattices are therefore incommensurate along the interface (the pattern
-//! repeats every π/gcd(a, c), which does not alias onto cos 2x).
+//! (A common x-spacing in both layers would make the dense lattice 2:1 anisotropic.) The two
+//! lattices are therefore incommensurate along the interface (the pattern repeats every
+//! π/gcd(a, c), which does not alias onto cos 2x).
 //! Uniform pressure with upper sound speed 1: P = ρ_u c²/γ = 0.6 (γ = 5/3, as in the paper's §4);
 //! u is set per layer from the nominal densities (u = P/((γ−1)ρ_layer)), the usual way of
 //! putting two layers in pressure equilibrium ([`Equilibrium::Layer`]). The perturbation is
