@@ -1,4 +1,4 @@
-//! The claims of Fig. 2 as rows: the runs against the [`thresholds`](super::thresholds).
+//! The claims of Fig. 2 as rows: the runs against the [`super::thresholds`].
 
 use super::scene::SchemeRun;
 use super::thresholds;
