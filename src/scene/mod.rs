@@ -11,7 +11,7 @@ pub mod shock_tube;
 
 pub use lattice::lattice;
 pub use shear::shear_layer;
-pub use shock_tube::{L1, ShockTube, l1_errors};
+pub use shock_tube::{L1, ShockTube, l1_errors, l1_errors_within};
 
 use crate::domain::Domain;
 use crate::eos::IdealGas;

@@ -98,7 +98,8 @@ impl ShockTube {
     }
 
     /// The same tube with `ends` at x = ±0.5: [`Boundary::Mirror`] (reflecting walls, the
-    /// default) or [`Boundary::Open`] (particles may leave). A periodic tube would add a second
+    /// default) or [`Boundary::Open`] (particles may leave; the gas expands into vacuum there, a
+    /// disturbance that travels into the gas at the sound speed). A periodic tube would add a second
     /// interface at the ends and is an [`Error::InvalidParameter`].
     pub fn with_ends(mut self, ends: Boundary) -> Result<Self> {
         if ends == Boundary::Periodic {
@@ -140,6 +141,17 @@ impl ShockTube {
     /// L1 errors of `particles` against the exact solution at time `t`: [`l1_errors`].
     pub fn l1_errors<T: Real, const D: usize>(&self, particles: &Particles<T, D>, t: f64) -> L1 {
         l1_errors(&self.exact, particles, t)
+    }
+
+    /// L1 errors over the particles with `x_lo ≤ x ≤ x_hi`: [`l1_errors_within`].
+    pub fn l1_errors_within<T: Real, const D: usize>(
+        &self,
+        particles: &Particles<T, D>,
+        t: f64,
+        x_lo: f64,
+        x_hi: f64,
+    ) -> L1 {
+        l1_errors_within(&self.exact, particles, t, x_lo, x_hi)
     }
 
     /// The tube as particles, about `n` in all, in `D` = 1, 2 or 3 dimensions, with h = η (m/ρ)^{1/D}
@@ -315,18 +327,37 @@ pub fn l1_errors<T: Real, const D: usize>(
     p: &Particles<T, D>,
     t: f64,
 ) -> L1 {
+    l1_errors_within(exact, p, t, f64::NEG_INFINITY, f64::INFINITY)
+}
+
+/// L1 errors over the particles with `x_lo ≤ x ≤ x_hi` (the mean over those particles; NaN if
+/// there are none), e.g. to leave out the ends of an open tube, where the gas expands into the
+/// vacuum outside and the Riemann problem's solution does not apply.
+pub fn l1_errors_within<T: Real, const D: usize>(
+    exact: &ExactSolution<f64>,
+    p: &Particles<T, D>,
+    t: f64,
+    x_lo: f64,
+    x_hi: f64,
+) -> L1 {
     let mut e = L1 {
         rho: 0.0,
         u: 0.0,
         p: 0.0,
     };
+    let mut n = 0usize;
     for i in 0..p.len() {
-        let s = exact.sample(p.x[i][0].to_f64() / t);
+        let x = p.x[i][0].to_f64();
+        if !(x >= x_lo && x <= x_hi) {
+            continue;
+        }
+        let s = exact.sample(x / t);
         e.rho += (p.rho[i].to_f64() - s.rho).abs();
         e.u += (p.v[i][0].to_f64() - s.u).abs();
         e.p += (p.p[i].to_f64() - s.p).abs();
+        n += 1;
     }
-    let n = p.len() as f64;
+    let n = n as f64;
     L1 {
         rho: e.rho / n,
         u: e.u / n,

@@ -9,6 +9,7 @@ mod kernel;
 mod limiter;
 mod neighbours;
 mod riemann;
+mod scene;
 mod schemes;
 mod sod;
 mod validation;

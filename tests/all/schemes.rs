@@ -390,14 +390,31 @@ fn steps_independent_of_thread_count() {
     });
 }
 
-/// The phase timings account for the steps: every phase that runs is counted, none is
-/// negative, and together they equal the time spent in `advance` (measured around it), up to
-/// the clock reads themselves.
+/// Each phase slot is filled by the phase it names and by nothing else: a force evaluation
+/// runs density, gradients, the force-list build and the forces but neither the time step nor
+/// the update, so those two slots stay exactly zero; a scheme without gradients leaves the
+/// gradient slot at zero; steps fill the time-step and update slots. The phases are disjoint
+/// intervals inside `advance`, so their sum cannot exceed the time measured around the calls
+/// (a phase counted twice would).
 #[test]
 fn phase_timings_add_up_to_the_steps() {
     let (domain, eos, p) = random_box::<2>(5, 30, 0.3, 1.5);
     let s = Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
-    let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
+    let mut sim = Simulation::new(s, domain, eos, p.clone(), RunConfig::default()).unwrap();
+    sim.evaluate().unwrap();
+    let t = sim.timings();
+    for (name, v) in [
+        ("density", t.density),
+        ("gradients", t.gradients),
+        ("force_build", t.force_build),
+        ("forces", t.forces),
+    ] {
+        assert!(v > 0.0, "evaluate: {name} not timed: {v}");
+    }
+    assert_eq!(t.time_step, 0.0, "evaluate chose no time step");
+    assert_eq!(t.update, 0.0, "evaluate updated nothing");
+    sim.reset_timings();
+    assert_eq!(sim.timings(), gsph::Timings::default());
     let start = std::time::Instant::now();
     for _ in 0..3 {
         sim.advance(f64::INFINITY).unwrap();
@@ -410,15 +427,56 @@ fn phase_timings_add_up_to_the_steps() {
         ("force_build", t.force_build),
         ("time_step", t.time_step),
         ("forces", t.forces),
+        ("update", t.update),
     ] {
-        assert!(v > 0.0, "{name} not timed: {v}");
+        assert!(v > 0.0, "advance: {name} not timed: {v}");
     }
-    assert!(t.update >= 0.0);
     assert!(
-        t.total() <= wall && t.total() >= 0.9 * wall,
-        "phases {} s against {wall} s in advance",
+        t.total() <= wall,
+        "phases {} s exceed the {wall} s spent in advance",
         t.total()
     );
-    sim.reset_timings();
-    assert_eq!(sim.timings().total(), 0.0);
+    // Standard SPH without the Balsara switch computes no gradients.
+    let sph = StandardSph::new(CubicSpline, 1.2);
+    assert!(!ForceScheme::<f64, 2>::needs_gradients(&sph));
+    let mut sim = Simulation::new(sph, domain, eos, p, RunConfig::default()).unwrap();
+    sim.advance(f64::INFINITY).unwrap();
+    let t = sim.timings();
+    assert_eq!(t.gradients, 0.0, "standard SPH timed a gradient phase");
+    assert!(t.density > 0.0 && t.forces > 0.0 && t.time_step > 0.0);
+}
+
+/// Editing the state through `particles_mut` between steps discards the cached forces: the
+/// next KDK step (standard SPH) is bit for bit the first step of a new `Simulation` of the
+/// edited particles. (With stale forces the kick would use a^n of the unedited state.)
+#[test]
+fn edited_state_steps_like_a_fresh_simulation() {
+    let (domain, eos, p) = random_box::<2>(3, 20, 0.0, 1.2);
+    let sph = StandardSph::new(CubicSpline, 1.2);
+    let mut sim = Simulation::new(sph, domain, eos, p, no_sort()).unwrap();
+    for _ in 0..3 {
+        sim.advance(f64::INFINITY).unwrap();
+    }
+    // Heat the left half of the box: a pressure jump the cached forces know nothing about.
+    {
+        let q = sim.particles_mut();
+        for i in 0..q.len() {
+            if q.x[i][0] < 0.5 {
+                q.u[i] *= 2.0;
+            }
+        }
+    }
+    let edited = sim.particles().clone();
+    let mut fresh = Simulation::new(sph, domain, eos, edited, no_sort()).unwrap();
+    for k in 0..3 {
+        let a = sim.advance(f64::INFINITY).unwrap();
+        let b = fresh.advance(f64::INFINITY).unwrap();
+        assert_eq!(a.dt, b.dt, "step {k}: time steps differ");
+        let (pa, pb) = (sim.particles(), fresh.particles());
+        assert!(
+            pa.x == pb.x && pa.v == pb.v && pa.u == pb.u && pa.rho == pb.rho,
+            "step {k}: the edited run differs from a fresh run of the edited state"
+        );
+        assert_eq!(sim.derivatives(), fresh.derivatives(), "step {k}");
+    }
 }

@@ -1,7 +1,13 @@
 //! Every validation error is raised, and names the right quantity and particle.
 
+use gsph::kernel::CubicSpline;
 use gsph::nalgebra::SVector;
-use gsph::{Boundary, Domain, Error, IdealGas, Particles, Quantity};
+use gsph::riemann::{ExactSolution, RiemannFailure, State};
+use gsph::scene::ShockTube;
+use gsph::{
+    Boundary, Domain, Error, IdealGas, ParticleInit, Particles, Quantity, RunConfig, Simulation,
+    StandardSph,
+};
 
 type V2 = SVector<f64, 2>;
 
@@ -27,7 +33,7 @@ fn invalid(err: Error) -> (usize, Quantity) {
 
 #[test]
 fn empty_set() {
-    let err = Particles::<f64, 2>::new(gsph::ParticleInit {
+    let err = Particles::<f64, 2>::new(ParticleInit {
         x: vec![],
         v: vec![],
         m: vec![],
@@ -42,7 +48,7 @@ fn empty_set() {
 fn non_finite_position_and_velocity() {
     let (mut x, v, m, u, h) = good(4);
     x[2].y = f64::NAN;
-    let e = Particles::new(gsph::ParticleInit {
+    let e = Particles::new(ParticleInit {
         x,
         v: v.clone(),
         m: m.clone(),
@@ -53,7 +59,7 @@ fn non_finite_position_and_velocity() {
     assert_eq!(invalid(e), (2, Quantity::Position));
     let (x, mut v, ..) = good(4);
     v[3].x = f64::INFINITY;
-    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
+    let e = Particles::new(ParticleInit { x, v, m, u, h }).unwrap_err();
     assert_eq!(invalid(e), (3, Quantity::Velocity));
 }
 
@@ -61,7 +67,7 @@ fn non_finite_position_and_velocity() {
 fn non_positive_mass_energy_h() {
     let (x, v, mut m, u, h) = good(4);
     m[1] = 0.0;
-    let e = Particles::new(gsph::ParticleInit {
+    let e = Particles::new(ParticleInit {
         x: x.clone(),
         v: v.clone(),
         m,
@@ -72,7 +78,7 @@ fn non_positive_mass_energy_h() {
     assert_eq!(invalid(e), (1, Quantity::Mass));
     let (_, _, m, mut u, _) = good(4);
     u[0] = -1.0;
-    let e = Particles::new(gsph::ParticleInit {
+    let e = Particles::new(ParticleInit {
         x: x.clone(),
         v: v.clone(),
         m: m.clone(),
@@ -83,7 +89,7 @@ fn non_positive_mass_energy_h() {
     assert_eq!(invalid(e), (0, Quantity::InternalEnergy));
     let (_, _, _, u, mut h) = good(4);
     h[3] = f64::NAN;
-    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
+    let e = Particles::new(ParticleInit { x, v, m, u, h }).unwrap_err();
     assert_eq!(invalid(e), (3, Quantity::SmoothingLength));
 }
 
@@ -91,7 +97,7 @@ fn non_positive_mass_energy_h() {
 fn length_mismatch() {
     let (x, v, m, u, mut h) = good(4);
     h.pop();
-    let e = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap_err();
+    let e = Particles::new(ParticleInit { x, v, m, u, h }).unwrap_err();
     assert!(matches!(
         e,
         Error::LengthMismatch {
@@ -106,7 +112,7 @@ fn length_mismatch() {
 fn outside_non_periodic_box() {
     let (mut x, v, m, u, h) = good(4);
     x[1].y = 1.5;
-    let p = Particles::new(gsph::ParticleInit { x, v, m, u, h }).unwrap();
+    let p = Particles::new(ParticleInit { x, v, m, u, h }).unwrap();
     let domain = Domain::new(
         V2::zeros(),
         V2::repeat(1.0),
@@ -156,4 +162,226 @@ fn bad_gamma() {
         IdealGas::new(f64::NAN),
         Err(Error::InvalidParameter { name: "gamma", .. })
     ));
+}
+
+/// A valid 2-D set in a periodic unit box with a standard-SPH scheme, for `Simulation::new`.
+fn sim_parts() -> (Domain<f64, 2>, IdealGas<f64>, Particles<f64, 2>) {
+    let (domain, eos, p) = crate::common::random_box::<2>(1, 12, 0.1, 1.2);
+    (domain, eos, p)
+}
+
+fn new_sim(p: Particles<f64, 2>, config: RunConfig) -> Result<(), Error> {
+    let (domain, eos, _) = sim_parts();
+    Simulation::new(StandardSph::new(CubicSpline, 1.2), domain, eos, p, config).map(|_| ())
+}
+
+/// State handed to `Simulation::new` directly (fields edited after construction) is validated
+/// before the box check, and the error names the quantity and the particle.
+#[test]
+fn simulation_new_validates_the_particles() {
+    type Edit = fn(&mut Particles<f64, 2>);
+    let cases: [(Edit, usize, Quantity); 7] = [
+        (|p| p.x[5].x = f64::NAN, 5, Quantity::Position),
+        (|p| p.x[6].y = f64::INFINITY, 6, Quantity::Position),
+        (|p| p.v[7].y = f64::NAN, 7, Quantity::Velocity),
+        (|p| p.m[8] = -1.0, 8, Quantity::Mass),
+        (|p| p.u[9] = 0.0, 9, Quantity::InternalEnergy),
+        (|p| p.h[10] = f64::NAN, 10, Quantity::SmoothingLength),
+        (|p| p.h[11] = -0.1, 11, Quantity::SmoothingLength),
+    ];
+    for (edit, index, quantity) in cases {
+        let (.., mut p) = sim_parts();
+        edit(&mut p);
+        let e = new_sim(p, RunConfig::default()).unwrap_err();
+        assert_eq!(invalid(e), (index, quantity));
+    }
+    let (.., mut p) = sim_parts();
+    let n = p.len();
+    p.u.pop();
+    let e = new_sim(p, RunConfig::default()).unwrap_err();
+    assert_eq!(
+        e,
+        Error::LengthMismatch {
+            quantity: Quantity::InternalEnergy,
+            expected: n,
+            found: n - 1
+        }
+    );
+    let (.., mut p) = sim_parts();
+    p.tag.push(3);
+    let e = new_sim(p, RunConfig::default()).unwrap_err();
+    assert_eq!(
+        e,
+        Error::LengthMismatch {
+            quantity: Quantity::Tag,
+            expected: n,
+            found: n + 1
+        }
+    );
+}
+
+/// Edits through `particles_mut` are validated by the next step or evaluation, which then
+/// fails without touching the state.
+#[test]
+fn edited_particles_are_validated_before_the_next_step() {
+    let (domain, eos, p) = sim_parts();
+    let s = StandardSph::new(CubicSpline, 1.2);
+    let mut sim = Simulation::new(s, domain, eos, p, RunConfig::default()).unwrap();
+    sim.advance(f64::INFINITY).unwrap();
+    sim.particles_mut().m[4] = -2.0;
+    let before = sim.particles().clone();
+    let e = sim.advance(f64::INFINITY).unwrap_err();
+    assert_eq!(invalid(e), (4, Quantity::Mass));
+    assert_eq!(sim.particles(), &before);
+    assert_eq!(sim.step(), 1);
+    let e = sim.evaluate().unwrap_err();
+    assert_eq!(invalid(e), (4, Quantity::Mass));
+    let e = sim.refresh().unwrap_err();
+    assert_eq!(invalid(e), (4, Quantity::Mass));
+    sim.particles_mut().m[4] = 1.0 / 144.0;
+    sim.advance(f64::INFINITY).unwrap();
+    assert_eq!(sim.step(), 2);
+}
+
+/// Run parameters out of range are named.
+#[test]
+fn run_config_is_validated() {
+    let d = RunConfig::default();
+    let cases = [
+        (
+            RunConfig {
+                force_factor: 0.0,
+                ..d
+            },
+            "force_factor",
+        ),
+        (
+            RunConfig {
+                force_factor: -0.25,
+                ..d
+            },
+            "force_factor",
+        ),
+        (
+            RunConfig {
+                force_factor: f64::NAN,
+                ..d
+            },
+            "force_factor",
+        ),
+        (
+            RunConfig {
+                force_factor: f64::INFINITY,
+                ..d
+            },
+            "force_factor",
+        ),
+        (
+            RunConfig {
+                dt_min: -1e-12,
+                ..d
+            },
+            "dt_min",
+        ),
+        (
+            RunConfig {
+                dt_min: f64::NAN,
+                ..d
+            },
+            "dt_min",
+        ),
+        (
+            RunConfig {
+                dt_min: f64::INFINITY,
+                ..d
+            },
+            "dt_min",
+        ),
+        (RunConfig { dt_max: 1e-12, ..d }, "dt_max"),
+        (RunConfig { dt_max: 1e-13, ..d }, "dt_max"),
+        (
+            RunConfig {
+                dt_max: f64::NAN,
+                ..d
+            },
+            "dt_max",
+        ),
+    ];
+    for (config, field) in cases {
+        assert!(
+            matches!(config.validate(), Err(Error::InvalidParameter { name, .. }) if name == field),
+            "{config:?}: expected an error naming {field}"
+        );
+        let (.., p) = sim_parts();
+        let e = new_sim(p, config).unwrap_err();
+        assert!(
+            matches!(e, Error::InvalidParameter { name, .. } if name == field),
+            "{e}"
+        );
+    }
+    assert_eq!(d.validate(), Ok(()));
+    let ok = RunConfig {
+        dt_min: 0.0,
+        dt_max: 1e-3,
+        ..d
+    };
+    assert_eq!(ok.validate(), Ok(()));
+}
+
+/// A tag array of the wrong length is a length mismatch of the tags.
+#[test]
+fn tags_of_the_wrong_length() {
+    let (x, v, m, u, h) = good(4);
+    let p = Particles::new(ParticleInit { x, v, m, u, h }).unwrap();
+    let e = p.with_tags(vec![1, 2, 3]).unwrap_err();
+    assert_eq!(
+        e,
+        Error::LengthMismatch {
+            quantity: Quantity::Tag,
+            expected: 4,
+            found: 3
+        }
+    );
+    assert_eq!(e.quantity(), Some(Quantity::Tag));
+    assert!(e.to_string().starts_with("tag:"), "{e}");
+}
+
+/// A Riemann problem without a solution converts into `gsph::Error` with `?`.
+#[test]
+fn riemann_failures_convert() {
+    fn solve(l: State<f64>, r: State<f64>) -> gsph::Result<ExactSolution<f64>> {
+        Ok(ExactSolution::new(l, r, 1.4)?)
+    }
+    let good = State {
+        rho: 1.0,
+        p: 1.0,
+        u: 0.0,
+    };
+    let bad = State { rho: -1.0, ..good };
+    assert_eq!(
+        solve(good, bad).unwrap_err(),
+        Error::RiemannProblem {
+            failure: RiemannFailure::NonPhysicalInput
+        }
+    );
+    assert!(solve(good, good).is_ok());
+    assert_eq!(
+        ShockTube::new(good, good, 1.0).unwrap_err(),
+        Error::RiemannProblem {
+            failure: RiemannFailure::NonPhysicalInput
+        }
+    );
+    assert!(matches!(
+        ShockTube::sod().with_ends(Boundary::Periodic),
+        Err(Error::InvalidParameter { .. })
+    ));
+    for k in [0, 6] {
+        assert!(matches!(
+            ShockTube::toro(k),
+            Err(Error::InvalidParameter {
+                name: "Toro test",
+                ..
+            })
+        ));
+    }
 }
