@@ -93,10 +93,9 @@ pub struct StepInfo {
 /// The state is read through accessors ([`Simulation::particles`], [`Simulation::time`], …).
 /// It can be changed only through [`Simulation::particles_mut`], which discards the cached force
 /// evaluation (a KDK step then evaluates the forces afresh at the edited state) and makes the
-/// next evaluation re-validate the particles as [`Simulation::new`] does. A step after an edit is
-/// therefore the step a new `Simulation` of the edited particles would take, bit for bit, when
-/// the scheme's step does not depend on the previous step's accelerations (KDK schemes; the I02
-/// step's force criterion uses a^{n−1}).
+/// next evaluation re-validate the particles as [`Simulation::new`] does and start from zero
+/// accelerations (the force criterion of an I02 step uses a^{n−1}). A step after an edit is
+/// therefore the step a new `Simulation` of the edited particles would take, bit for bit.
 pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     scheme: S,
     domain: Domain<T, D>,
@@ -165,7 +164,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     /// The particles for editing. Discards the cached force evaluation and makes the next
     /// [`advance`](Self::advance), [`evaluate`](Self::evaluate) or [`refresh`](Self::refresh)
     /// validate the particles and check them against the box (an [`crate::Error`] naming the
-    /// quantity and the particle, the state left as edited) before using them.
+    /// quantity and the particle, the state left as edited) before using them, and reset the
+    /// derivatives to zero.
     pub fn particles_mut(&mut self) -> &mut Particles<T, D> {
         self.evaluated = false;
         self.validated = false;
@@ -216,9 +216,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     fn revalidate(&mut self) -> Result<()> {
         if !self.validated {
             admit(&self.domain, &mut self.particles)?;
-            if self.derivatives.a.len() != self.particles.len() {
-                self.derivatives = Derivatives::zeros(self.particles.len());
-            }
+            // The accelerations belong to the state before the edit: the force criterion of the
+            // next step starts afresh, as in a new simulation.
+            self.derivatives = Derivatives::zeros(self.particles.len());
             self.validated = true;
         }
         Ok(())

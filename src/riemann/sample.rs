@@ -39,7 +39,8 @@ pub struct ExactSolution<T> {
 }
 
 impl<T: Real> ExactSolution<T> {
-    /// Solves the Riemann problem exactly; fails as [`Exact`] does.
+    /// Solves the Riemann problem exactly; fails as [`Exact`] does. The failure converts into
+    /// [`crate::Error::RiemannProblem`] (`?` in a function returning [`crate::Result`]).
     pub fn new(left: State<T>, right: State<T>, gamma: T) -> Result<Self, RiemannFailure> {
         let star = Exact::default().solve_counted(&left, &right, gamma)?.0;
         let one = T::one();

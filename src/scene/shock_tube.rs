@@ -290,7 +290,7 @@ fn factors<const D: usize>(big: usize) -> [usize; D] {
         }
     };
     for a in 1..=big {
-        if big % a != 0 {
+        if !big.is_multiple_of(a) {
             continue;
         }
         if D == 2 {
@@ -301,7 +301,7 @@ fn factors<const D: usize>(big: usize) -> [usize; D] {
         } else if D == 3 {
             let rest = big / a;
             for b in 1..=rest {
-                if rest % b == 0 {
+                if rest.is_multiple_of(b) {
                     let c = rest / b;
                     if a >= b && b >= c {
                         consider(std::array::from_fn(|i| [a, b, c][i]));

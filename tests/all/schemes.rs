@@ -446,37 +446,46 @@ fn phase_timings_add_up_to_the_steps() {
     assert!(t.density > 0.0 && t.forces > 0.0 && t.time_step > 0.0);
 }
 
-/// Editing the state through `particles_mut` between steps discards the cached forces: the
-/// next KDK step (standard SPH) is bit for bit the first step of a new `Simulation` of the
-/// edited particles. (With stale forces the kick would use a^n of the unedited state.)
+/// Editing the state through `particles_mut` between steps discards the cached evaluation:
+/// the next steps are bit for bit those of a new `Simulation` of the edited particles, for the
+/// KDK step of standard SPH (which reuses the forces of the last step: stale forces would kick
+/// with a^n of the unedited state) and for the I02 step of GSPH (whose force criterion uses
+/// a^{n−1}).
 #[test]
 fn edited_state_steps_like_a_fresh_simulation() {
-    let (domain, eos, p) = random_box::<2>(3, 20, 0.0, 1.2);
-    let sph = StandardSph::new(CubicSpline, 1.2);
-    let mut sim = Simulation::new(sph, domain, eos, p, no_sort()).unwrap();
-    for _ in 0..3 {
-        sim.advance(f64::INFINITY).unwrap();
-    }
-    // Heat the left half of the box: a pressure jump the cached forces know nothing about.
-    {
-        let q = sim.particles_mut();
-        for i in 0..q.len() {
-            if q.x[i][0] < 0.5 {
-                q.u[i] *= 2.0;
+    fn check<S: ForceScheme<f64, 2> + Copy>(s: S, eta: f64) {
+        let (domain, eos, p) = random_box::<2>(3, 20, 0.0, eta);
+        let name = s.name();
+        let mut sim = Simulation::new(s, domain, eos, p, no_sort()).unwrap();
+        for _ in 0..3 {
+            sim.advance(f64::INFINITY).unwrap();
+        }
+        // Heat the left half of the box: a pressure jump the cached forces know nothing about.
+        {
+            let q = sim.particles_mut();
+            for i in 0..q.len() {
+                if q.x[i][0] < 0.5 {
+                    q.u[i] *= 2.0;
+                }
             }
         }
+        let edited = sim.particles().clone();
+        let mut fresh = Simulation::new(s, domain, eos, edited, no_sort()).unwrap();
+        for k in 0..3 {
+            let a = sim.advance(f64::INFINITY).unwrap();
+            let b = fresh.advance(f64::INFINITY).unwrap();
+            assert_eq!(a.dt, b.dt, "{name} step {k}: time steps differ");
+            let (pa, pb) = (sim.particles(), fresh.particles());
+            assert!(
+                pa.x == pb.x && pa.v == pb.v && pa.u == pb.u && pa.rho == pb.rho,
+                "{name} step {k}: the edited run differs from a fresh run of the edited state"
+            );
+            assert_eq!(sim.derivatives(), fresh.derivatives(), "{name} step {k}");
+        }
     }
-    let edited = sim.particles().clone();
-    let mut fresh = Simulation::new(sph, domain, eos, edited, no_sort()).unwrap();
-    for k in 0..3 {
-        let a = sim.advance(f64::INFINITY).unwrap();
-        let b = fresh.advance(f64::INFINITY).unwrap();
-        assert_eq!(a.dt, b.dt, "step {k}: time steps differ");
-        let (pa, pb) = (sim.particles(), fresh.particles());
-        assert!(
-            pa.x == pb.x && pa.v == pb.v && pa.u == pb.u && pa.rho == pb.rho,
-            "step {k}: the edited run differs from a fresh run of the edited state"
-        );
-        assert_eq!(sim.derivatives(), fresh.derivatives(), "step {k}");
-    }
+    check(StandardSph::new(CubicSpline, 1.2), 1.2);
+    check(
+        Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5),
+        1.5,
+    );
 }
