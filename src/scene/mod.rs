@@ -13,7 +13,7 @@ pub mod two_layer;
 
 pub use lattice::lattice;
 pub use shear::shear_layer;
-pub use shock_tube::{L1, ShockTube, l1_errors};
+pub use shock_tube::{L1, ShockTube, l1_errors, l1_errors_within};
 
 use crate::domain::Domain;
 use crate::eos::IdealGas;
