@@ -72,7 +72,8 @@ pub enum Error {
     },
     /// The box itself is malformed (non-finite bounds, `hi <= lo`).
     InvalidDomain { axis: usize, lo: f64, hi: f64 },
-    /// An axis is too short for the kernel support κ h_max (3 h for the Gaussian, 2 h for M4):
+    /// An axis is too short for the support of a loop's kernel, κ h_max (3 h for the Gaussian,
+    /// 2 h for M4; κ σ h_max for GSPH's force kernel at σ h), without the density search margin:
     /// a periodic axis needs `length > 2 * support` (else a pair interacts through two images),
     /// a mirror axis `length >= support` (else a pair needs a doubly reflected image).
     DomainTooSmall {
@@ -212,11 +213,11 @@ impl fmt::Display for Error {
             } => match boundary {
                 crate::domain::Boundary::Periodic => write!(
                     f,
-                    "periodic axis {axis} of length {length:e} is not longer than twice the kernel support {support:e} (κ h_max)"
+                    "periodic axis {axis} of length {length:e} is not longer than twice the kernel support {support:e}"
                 ),
                 _ => write!(
                     f,
-                    "mirror axis {axis} of length {length:e} is shorter than the kernel support {support:e} (κ h_max)"
+                    "mirror axis {axis} of length {length:e} is shorter than the kernel support {support:e}"
                 ),
             },
             Error::InvalidParameter {

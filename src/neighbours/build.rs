@@ -24,9 +24,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         kappa: T,
         reach: Reach,
     ) -> Result<()> {
-        let h_max = h.iter().copied().fold(T::zero(), |a, b| a.max(b));
-        domain.check_support(kappa * h_max)?;
-        self.build_unchecked(domain, x, h, kappa, reach)
+        self.build_with_margin(domain, x, h, kappa, T::one(), reach)
     }
 
     /// [`Neighbours::build`] with the lists searched to `support · margin · h` (a density
@@ -43,21 +41,10 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
     ) -> Result<()> {
         let h_max = h.iter().copied().fold(T::zero(), |a, b| a.max(b));
         domain.check_support(support * h_max)?;
-        self.build_unchecked(domain, x, h, support * margin, reach)
-    }
-
-    fn build_unchecked(
-        &mut self,
-        domain: &Domain<T, D>,
-        x: &[SVector<T, D>],
-        h: &[T],
-        kappa: T,
-        reach: Reach,
-    ) -> Result<()> {
+        let kappa = support * margin;
+        let radius = kappa * h_max;
         let n = x.len();
         self.generation += 1;
-        let h_max = h.iter().copied().fold(T::zero(), |a, b| a.max(b));
-        let radius = kappa * h_max;
         self.images = domain.images();
 
         // 1. Real points and their images.
