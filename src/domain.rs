@@ -9,7 +9,7 @@
 //! - open: no images; particles may leave the box along that axis.
 //!
 //! The domain owns its images: [`Domain::images`] lists the maps of every face combination
-//! (one per axis at most, up to 3^D − 1 besides the identity), [`Domain::axis_images`] the
+//! (one per axis at most, up to 3^D − 1 besides the identity), `axis_images` the
 //! faces a position is near. Images are applied on the fly in the pair loops (a neighbour entry
 //! of [`crate::neighbours`] stores the real particle and the image), so no field is ever copied
 //! to ghosts. Single images are enough when [`Domain::check_support`] passes.
@@ -274,7 +274,8 @@ impl<T: Real, const D: usize> Domain<T, D> {
     }
 
     /// Whether the image code uses only periodic and mirror axes (see [`Domain::images`]).
-    pub fn image_is_valid(&self, code: usize) -> bool {
+    #[cfg(feature = "testing")]
+    pub(crate) fn image_is_valid(&self, code: usize) -> bool {
         let mut c = code;
         (0..D).all(|axis| {
             let choice = c % 3;

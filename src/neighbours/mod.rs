@@ -130,12 +130,6 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         self.len() == 0
     }
 
-    /// Number of neighbours of particle i (self excluded).
-    #[inline(always)]
-    pub fn count(&self, i: usize) -> usize {
-        self.offsets[i + 1] - self.offsets[i]
-    }
-
     /// Total number of entries (pairs counted from both sides).
     pub fn total(&self) -> usize {
         self.entries.len()
