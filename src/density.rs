@@ -187,6 +187,10 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
 }
 
 /// Sets P and c from ρ and u; fails on a non-positive or non-finite density or pressure.
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(a > b)` is true for NaN, which must fail the check"
+)]
 pub fn update_thermo<T: Real, const D: usize>(
     eos: &IdealGas<T>,
     particles: &mut Particles<T, D>,

@@ -49,6 +49,10 @@ impl RunConfig {
     /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`
     /// (`dt_max` may be infinite), none NaN; a violation is an [`Error::InvalidParameter`]
     /// naming the field.
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "`!(a > b)` is true for NaN, which must fail the check"
+    )]
     pub fn validate(&self) -> Result<()> {
         crate::error::positive("force_factor", self.force_factor)?;
         if !(self.dt_min >= 0.0 && self.dt_min.is_finite()) {
@@ -377,6 +381,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     }
 
     /// The step to take now: the stable step, clipped to the end time (without leaving a sliver).
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "`!(a > b)` is true for NaN, which must fail the check"
+    )]
     fn choose_dt(&mut self, t_end: f64) -> Result<f64> {
         let start = std::time::Instant::now();
         let (dt, limiter) = self.next_dt();
@@ -400,6 +408,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         Ok(dtf)
     }
 
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "`!(a > b)` is true for NaN, which must fail the check"
+    )]
     fn try_step(&mut self, t_end: f64) -> Result<f64> {
         self.evaluated = false;
         self.prepare()?;
@@ -444,6 +456,10 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         Ok(dtf)
     }
 
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "`!(a > b)` is true for NaN, which must fail the check"
+    )]
     fn try_step_kdk(&mut self, t_end: f64) -> Result<f64> {
         if !self.evaluated {
             self.prepare()?;

@@ -184,10 +184,10 @@ fn json_num(v: f64) -> String {
 pub fn json(rows: &[Row]) -> String {
     let mut out = String::from("[\n");
     for (k, r) in rows.iter().enumerate() {
-        let _ = write!(
+        let _ = writeln!(
             out,
             "  {{\"check\": {}, \"scheme\": {}, \"claim\": {}, \"metric\": {}, \"value\": {}, \
-             \"threshold\": {}, \"asserted\": {}, \"pass\": {}}}{}\n",
+             \"threshold\": {}, \"asserted\": {}, \"pass\": {}}}{}",
             json_str(&r.check),
             json_str(&r.scheme),
             json_str(&r.claim),

@@ -105,7 +105,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             if cells <= max_cells {
                 break;
             }
-            cell = cell * T::c(1.5);
+            cell *= T::c(1.5);
         }
         self.origin = lo;
         self.inv_cell = T::one() / cell;

@@ -53,7 +53,7 @@ impl TwoLayer {
         for b in b_lo..=b_hi {
             let total = chi * a * b;
             for c in a..=c_hi {
-                if total % c != 0 {
+                if !total.is_multiple_of(c) {
                     continue;
                 }
                 let d = total / c;

@@ -161,6 +161,10 @@ impl<T: Real, const D: usize> Positioned<T, D> for Packed<T, D> {
 /// A reconstructed pair state: slope-limited and traced value, or the particle value when that
 /// is not positive (for ρ and P).
 #[inline(always)]
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(a > b)` is true for NaN, which must fail the check"
+)]
 fn traced<T: Real>(q: T, slope: T, offset: T, positive: bool) -> T {
     let r = q + slope * offset;
     if positive && !(r > T::zero()) { q } else { r }

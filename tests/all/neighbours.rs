@@ -119,10 +119,10 @@ fn every_uniform_boundary_kind() {
             let reference = brute_force(&domain, &x, &h, 2.0, reach);
             let total: usize = reference.iter().map(Vec::len).sum();
             assert_eq!(nb.total(), total, "{b:?} {reach:?}");
-            for i in 0..x.len() {
+            for (i, want) in reference.iter().enumerate() {
                 let mut got = nb.listed(i);
                 got.sort();
-                assert_eq!(got, reference[i], "{b:?} {reach:?} particle {i}");
+                assert_eq!(&got, want, "{b:?} {reach:?} particle {i}");
             }
         }
     }

@@ -119,8 +119,8 @@ fn sod_tube_in_3d_conserves_what_it_must() {
     let q = sim.particles();
     let (mut mom, mut scale) = ([0.0; 3], 0.0);
     for i in 0..q.len() {
-        for a in 0..3 {
-            mom[a] += q.m[i] * q.v[i][a];
+        for (a, m) in mom.iter_mut().enumerate() {
+            *m += q.m[i] * q.v[i][a];
         }
         scale += q.m[i] * q.v[i].norm();
         assert!(

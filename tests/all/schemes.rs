@@ -218,8 +218,8 @@ fn uniform_state_stays_uniform() {
         }
         sim.refresh().unwrap();
         let t = sim.time();
-        for i in 0..np {
-            let moved = domain.separation(&sim.particles().x[i], &x[i]) - v0 * t;
+        for (i, x0) in x.iter().enumerate() {
+            let moved = domain.separation(&sim.particles().x[i], x0) - v0 * t;
             assert!(
                 moved.norm() < 1e-12,
                 "{name} D={D}: particle {i} drifted by {:e}",

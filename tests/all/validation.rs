@@ -11,7 +11,10 @@ use gsph::{
 
 type V2 = SVector<f64, 2>;
 
-fn good(n: usize) -> (Vec<V2>, Vec<V2>, Vec<f64>, Vec<f64>, Vec<f64>) {
+/// (x, v, m, u, h) of a valid particle set.
+type Fields = (Vec<V2>, Vec<V2>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn good(n: usize) -> Fields {
     let x = (0..n).map(|i| V2::new(0.1 + 0.1 * i as f64, 0.5)).collect();
     (
         x,

@@ -40,7 +40,7 @@ impl Layout {
         for b in b_lo..=b_hi {
             let target = 2 * a * b;
             for c in (a + 1)..(2 * a) {
-                if target % c != 0 {
+                if !target.is_multiple_of(c) {
                     continue;
                 }
                 let d = target / c;
@@ -232,6 +232,10 @@ impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
 
 /// Runs the damping test with `spec` at `nx` upper columns to `t_end_over_tsc` (f64), taking
 /// snapshots at `snap_times` (t_sc), with the given equilibrium.
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(t > 0)` is true for NaN, which must be refused"
+)]
 pub fn run_damping_full<T: Real>(
     spec: &SchemeSpec,
     nx: usize,
