@@ -2,7 +2,7 @@
 //!
 //! One step from t^n (one force evaluation):
 //! 1. density (and h), gradients, at x^n;
-//! 2. Δt = min(C_cfl h/v_sig [scheme], C_f √(h/|a^{n−1}|), Δt_max, t_end − t);
+//! 2. Δt = min(C_cfl h/v_sig (the scheme's Courant step), C_f √(h/|a^{n−1}|), Δt_max, t_end − t);
 //! 3. forces a^n, (du/dt)^n for that Δt (energy equations written with v^{n+½});
 //! 4. v^{n+½} = v^n + ½Δt a^n, v^{n+1} = v^n + Δt a^n, u^{n+1} = u^n + Δt (du/dt)^n,
 //!    x^{n+1} = x^n + Δt v^{n+½}, then the boundaries (wrap, reflect).
