@@ -1,7 +1,7 @@
 //! The smooth shear layer of McNally et al. (2012), the reference scene for performance: cost
 //! per particle-step of a chosen scheme, precision and thread count.
 //!
-//! cargo run --release --example shear -- --scheme gsph2 --solver exact --interp linear \
+//! cargo run --release --example shear -- --scheme gsph2/exact/linear \
 //!     --nx 316 --steps 20 --precision f64 --threads 1 [--json]
 //!
 //! Periodic unit box, density 1 | 2 | 1 (dense band 0.25 < y < 0.75) joined by McNally's
@@ -20,16 +20,14 @@ mod cli;
 use std::time::Instant;
 
 use gsph::integrate::task_times;
-use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::select::{SchemeSpec, SchemeVisitor};
 use gsph::{ForceScheme, Real, RunConfig, Simulation};
 
 const HELP: &str = "\
 Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step
 
 Options:
-  --scheme sph|cw03|gsph1|gsph2     scheme family (default gsph2)
-  --solver exact|vanleer|hllc|acoustic   Riemann solver of the GSPH schemes (default exact)
-  --interp linear|cubic             density interpolant of I02 GSPH (default linear)
+{scheme}
   --nx <side>                       lattice side, N = nx^2 particles (default 100; >= 16)
   --steps <k>                       timed steps after one untimed warm-up step (default 20)
   --precision f32|f64               floating-point type (default f64)
@@ -61,10 +59,10 @@ struct Run<'a>(&'a Opts);
 
 impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
     type Output = Result<Report, String>;
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) -> Self::Output {
         let o = self.0;
         let (domain, eos, particles) =
-            gsph::scene::shear_layer::<T>(o.nx, eta).map_err(|e| e.to_string())?;
+            gsph::scene::shear_layer::<T>(o.nx, scheme.eta()).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = particles.len();
         let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())
@@ -107,26 +105,14 @@ fn main() {
 
 fn real_main() -> Result<(), String> {
     let args = cli::Args::parse(
-        &[
-            "scheme",
-            "solver",
-            "interp",
-            "nx",
-            "steps",
-            "precision",
-            "threads",
-        ],
+        &["scheme", "nx", "steps", "precision", "threads"],
         &["json", "help"],
     )?;
     if args.flag("help") {
-        println!("{HELP}");
+        println!("{}", HELP.replace("{scheme}", cli::SCHEME_HELP));
         return Ok(());
     }
-    let spec = SchemeSpec {
-        family: args.get("scheme", Family::Gsph2)?,
-        solver: args.get("solver", SolverKind::Exact)?,
-        interp: args.get("interp", InterpKind::Linear)?,
-    };
+    let spec: SchemeSpec = args.scheme()?;
     let nx: usize = args.get("nx", 100)?;
     // The force loop of I02 GSPH reaches 3√2 η Δx ≈ 6.4 Δx; a periodic axis must be longer
     // than twice that.
@@ -180,10 +166,7 @@ fn real_main() -> Result<(), String> {
     let cpu_json = format!("{cpu_json},\"us_per_particle_step_by_phase\":{{{phase_json}}}");
     if args.flag("json") {
         println!(
-            "{{\"scene\":\"shear\",\"scheme\":\"{}\",\"solver\":\"{}\",\"interp\":\"{}\",\"name\":\"{}\",\"precision\":\"{precision}\",\"threads\":{},\"nx\":{nx},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu_json}}}",
-            spec.family.as_str(),
-            spec.solver.as_str(),
-            spec.interp.as_str(),
+            "{{\"scene\":\"shear\",\"scheme\":\"{spec}\",\"name\":\"{}\",\"precision\":\"{precision}\",\"threads\":{},\"nx\":{nx},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu_json}}}",
             report.name,
             report.threads,
             report.n,

@@ -1,6 +1,6 @@
 //! The Sod shock tube with a chosen scheme: L1 errors, cost, and a CSV profile.
 //!
-//! cargo run --release --example sod -- --scheme gsph2 --solver exact --interp linear \
+//! cargo run --release --example sod -- --scheme gsph2/exact/linear \
 //!     --n 900 --dim 1 --precision f64 --threads 2 --t-end 0.2 --csv sod.csv [--json]
 
 #[path = "common/cli.rs"]
@@ -17,9 +17,7 @@ const HELP: &str = "\
 Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, gamma = 1.4)
 
 Options:
-  --scheme sph|cw03|gsph1|gsph2     scheme family (default gsph2)
-  --solver exact|vanleer|hllc|acoustic   Riemann solver of the GSPH schemes (default exact)
-  --interp linear|cubic             density interpolant of I02 GSPH (default linear)
+{scheme}
   --n <particles>                   all particles, equal masses (default 900)
   --dim 1|2                         1-D tube or 2-D strip (default 1)
   --precision f32|f64               floating-point type (default f64)
@@ -48,9 +46,9 @@ struct Run<'a>(&'a Opts);
 
 impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
     type Output = Result<Report, String>;
-    fn visit<S: ForceScheme<T, D>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<T, D>>(self, scheme: S) -> Self::Output {
         let o = self.0;
-        let tube = ShockTube::<T, D>::sod(o.n, eta).map_err(|e| e.to_string())?;
+        let tube = ShockTube::<T, D>::sod(o.n, scheme.eta()).map_err(|e| e.to_string())?;
         let name = scheme.name();
         let n = tube.particles.len();
         let mut sim = tube
@@ -112,28 +110,14 @@ fn main() {
 
 fn real_main() -> Result<(), String> {
     let args = cli::Args::parse(
-        &[
-            "scheme",
-            "solver",
-            "interp",
-            "n",
-            "dim",
-            "precision",
-            "threads",
-            "t-end",
-            "csv",
-        ],
+        &["scheme", "n", "dim", "precision", "threads", "t-end", "csv"],
         &["json", "help"],
     )?;
     if args.flag("help") {
-        println!("{HELP}");
+        println!("{}", HELP.replace("{scheme}", cli::SCHEME_HELP));
         return Ok(());
     }
-    let spec = SchemeSpec {
-        family: args.get("scheme", gsph::select::Family::Gsph2)?,
-        solver: args.get("solver", gsph::select::SolverKind::Exact)?,
-        interp: args.get("interp", gsph::select::InterpKind::Linear)?,
-    };
+    let spec: SchemeSpec = args.scheme()?;
     let n: usize = args.get("n", 900)?;
     let dim: usize = args.get("dim", 1)?;
     let precision: String = args.get("precision", "f64".to_string())?;
@@ -158,10 +142,7 @@ fn real_main() -> Result<(), String> {
     let pps = report.n as f64 * report.steps as f64 / report.wall;
     if args.flag("json") {
         println!(
-            "{{\"scheme\":\"{}\",\"solver\":\"{}\",\"interp\":\"{}\",\"name\":\"{}\",\"dim\":{dim},\"precision\":\"{precision}\",\"n\":{},\"steps\":{},\"t_end\":{t_end},\"l1_rho\":{:e},\"l1_u\":{:e},\"l1_p\":{:e},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}}}",
-            spec.family.as_str(),
-            spec.solver.as_str(),
-            spec.interp.as_str(),
+            "{{\"scheme\":\"{spec}\",\"name\":\"{}\",\"dim\":{dim},\"precision\":\"{precision}\",\"n\":{},\"steps\":{},\"t_end\":{t_end},\"l1_rho\":{:e},\"l1_u\":{:e},\"l1_p\":{:e},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}}}",
             report.name,
             report.n,
             report.steps,

@@ -45,7 +45,7 @@ use gsph::neighbours::{Neighbours, Reach, unpack};
 use gsph::riemann::{Acoustic, Exact, Hllc, RiemannSolver, State, VanLeer};
 use gsph::scheme::Ctx;
 use gsph::scheme::gradients::{Gradients, Wanted};
-use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::select::{Family, SchemeSpec, SchemeVisitor, SolverKind};
 use gsph::{
     Derivatives, Domain, ForceScheme, Gsph, IdealGas, Order, Particles, Real, RunConfig,
     Simulation, StandardSph,
@@ -342,7 +342,7 @@ struct Register<'s, 'g, 'c, T: Real, M: Measurement> {
 
 impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for Register<'_, '_, '_, T, M> {
     type Output = ();
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, _eta: f64) {
+    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) {
         match self.phase {
             Phase::Force => self.force(scheme),
             Phase::Step => self.step(scheme),
@@ -423,37 +423,31 @@ impl<T: Real, M: Measurement> Register<'_, '_, '_, T, M> {
 // ---------------------------------------------------------------------------------------------
 // The groups
 
-fn spec(family: Family, solver: SolverKind, interp: InterpKind) -> SchemeSpec {
-    SchemeSpec {
-        family,
-        solver,
-        interp,
-    }
+/// A scheme of the benches by its name.
+fn spec(name: &str) -> SchemeSpec {
+    name.parse().expect("the benches name valid schemes")
 }
-
-const SOLVERS: [SolverKind; 4] = [
-    SolverKind::Exact,
-    SolverKind::VanLeer,
-    SolverKind::Hllc,
-    SolverKind::Acoustic,
-];
 
 /// The force variants: every scheme × solver × interpolant (`all`) or the exact/linear ones.
 fn force_specs(all: bool) -> Vec<SchemeSpec> {
-    let solvers: &[SolverKind] = if all { &SOLVERS } else { &[SolverKind::Exact] };
-    let interps: &[InterpKind] = if all {
-        &[InterpKind::Linear, InterpKind::Cubic]
+    let solvers: &[SolverKind] = if all {
+        SolverKind::ALL
     } else {
-        &[InterpKind::Linear]
+        &[SolverKind::Exact]
     };
-    let mut v = vec![spec(Family::Sph, SolverKind::Exact, InterpKind::Linear)];
-    for &s in solvers {
-        v.push(spec(Family::Cw03, s, InterpKind::Linear));
+    let interps: &[&str] = if all {
+        &["linear", "cubic"]
+    } else {
+        &["linear"]
+    };
+    let mut v = vec![spec("sph")];
+    for s in solvers {
+        v.push(spec(&format!("cw03/{s}")));
     }
-    for family in [Family::Gsph1, Family::Gsph2] {
-        for &s in solvers {
-            for &i in interps {
-                v.push(spec(family, s, i));
+    for family in ["gsph1", "gsph2"] {
+        for s in solvers {
+            for i in interps {
+                v.push(spec(&format!("{family}/{s}/{i}")));
             }
         }
     }
@@ -647,9 +641,9 @@ fn bench_force<T: Real, M: Measurement>(
             s.visit::<T, 2, _>(Register {
                 phase: Phase::Force,
                 g: &mut g,
-                id: format!("{}/{}/t{t}", s.label(), T::NAME),
+                id: format!("{s}/{}/t{t}", T::NAME),
                 scenes,
-                kind: Kind::of(s.family),
+                kind: Kind::of(s.family()),
                 k,
                 pool: set.pool(t),
             });
@@ -673,12 +667,12 @@ fn bench_step<T: Real, M: Measurement>(
         &[Family::Sph, Family::Cw03, Family::Gsph1, Family::Gsph2]
     };
     for &family in families {
-        let s = spec(family, SolverKind::Exact, InterpKind::Linear);
+        let s = SchemeSpec::of(family);
         for t in [1, 2] {
             s.visit::<T, 2, _>(Register {
                 phase: Phase::Step,
                 g: &mut g,
-                id: format!("{}/{}/t{t}", s.label(), T::NAME),
+                id: format!("{s}/{}/t{t}", T::NAME),
                 scenes,
                 kind: Kind::of(family),
                 k,

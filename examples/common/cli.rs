@@ -54,7 +54,24 @@ impl Args {
     pub fn opt(&self, key: &str) -> Option<&str> {
         self.values.get(key).map(String::as_str)
     }
+
+    /// The scheme of `--scheme <spec>` (a [`gsph::select::SchemeSpec`] name), or the default
+    /// `gsph2/exact/linear/minmod`.
+    pub fn scheme(&self) -> Result<gsph::select::SchemeSpec, String> {
+        self.get("scheme", gsph::select::SchemeSpec::default())
+    }
 }
+
+/// The `--help` lines of `--scheme`.
+pub const SCHEME_HELP: &str =
+    "  --scheme <spec>                   scheme name (default gsph2 = gsph2/exact/linear/minmod):
+                                    sph[/kernel=K][/eta=E][/gradh=on|off][/balsara=on|off]
+                                    cw03[/SOLVER][/kernel=K][/eta=E]
+                                    gsph1[/SOLVER[/INTERP]][/eta=E][/sigma=1|sqrt2]
+                                    gsph2[/SOLVER[/INTERP[/LIMITER]]][/eta=E][/sigma=1|sqrt2]
+                                    SOLVER exact|vanleer|hllc|acoustic, INTERP linear|cubic|point,
+                                    LIMITER minmod|mc|vanleer|unlimited,
+                                    K m4|wendland-c2|wendland-c4|gaussian (default m4)";
 
 /// Runs `f` on a rayon pool of `threads` threads (0: rayon's default).
 pub fn with_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> Result<R, String> {

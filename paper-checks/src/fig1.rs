@@ -36,23 +36,23 @@
 //! s is the distance from the interface, positive into the light side, a_n the acceleration
 //! component along the normal pointing into the light side, and **h_l = η (m/ρ_l)^{1/D} = η Δ_l,
 //! the nominal smoothing length of the light side with the scheme's own η** (M4 kernel:
-//! 1.2 for `sph-eq10`, 1.2 in 2-D and 2.0 in 1-D for the library's `sph` and `cw03`; Gaussian
+//! 1.2 for `sph/eta=1.2/gradh=off`, 1.2 in 2-D and 2.0 in 1-D for the library's `sph` and `cw03`; Gaussian
 //! kernel: 1.5). Positive a_n on the first light row is the repulsion of the paper (light
 //! particles pushed away from the step). The *peak* is the largest |row mean|
 //! of that quantity. Ratios between schemes compare **physical** accelerations on the same
 //! particle layout (units P₀/(ρ_l Δ_l), independent of η); the ratio of the normalised peaks is
-//! larger by η_GSPH/η_SPH (1.25 against `sph-eq10`) and is reported as well.
+//! larger by η_GSPH/η_SPH (1.25 against `sph/eta=1.2/gradh=off`) and is reported as well.
 //!
 //! # Schemes and what is asserted
 //!
-//! `sph-eq10` (the paper's Eq. 10: no grad-h terms, M4, η = 1.2) is the standard SPH of the
-//! figure; the library's default `sph` (grad-h terms) is measured too. Then `cw03/exact`
-//! (library: standard SPH's M4 kernel and η), the diagnostic `cw03-gauss` (CW03 with the
-//! Gaussian kernel of the GSPH families, η = 1.5), I02 GSPH first and second order with the
-//! linear and the cubic interpolant, and the diagnostic `gsph1-cubictol` (see
-//! [`crate::variants`]). The CW03 rows are reported, not asserted. Second order equals first
-//! order here to round-off: with P uniform and v = 0 the Riemann problems are contacts,
-//! P* = P₀ whatever the reconstructed densities.
+//! `sph/eta=1.2/gradh=off` (the paper's Eq. 10: no grad-h terms, M4, η = 1.2) is the
+//! standard SPH of the figure; the library's default `sph` (grad-h terms) is measured too.
+//! Then `cw03/exact` (library: standard SPH's M4 kernel and η), the diagnostic
+//! `cw03/exact/kernel=gaussian/eta=1.5` (CW03 with the Gaussian kernel of the GSPH families,
+//! η = 1.5), I02 GSPH first and second order with the linear and the cubic interpolant. The
+//! CW03 rows are reported, not asserted. Second order equals first order here to round-off:
+//! with P uniform and v = 0 the Riemann problems are contacts, P* = P₀ whatever the
+//! reconstructed densities.
 //!
 //! Asserted, from the issue: Eq.-10 SPH repels the first light row (a_n > 0, every case) with a
 //! repulsion peak in [0.13, 0.26] at 1:2 (1-D and 2-D); its repulsion peak·h is independent of
@@ -62,13 +62,10 @@
 //! issue's expectations are for 1:2, and at 1:10 in 2-D I02 GSPH with the linear interpolant
 //! is measured *not* below Eq.-10 SPH (ratio ≈ 1.00; 0.72 against grad-h SPH).
 //!
-//! **Library finding (cubic interpolant).** The library's `Cubic` switches to the linear
-//! interpolant unless `V'_i V'_j > 0`. On a lattice the density slope in the uniform regions is
-//! round-off noise of either sign, so the choice between cubic and linear is decided by noise:
-//! the two mirror-image interfaces of this scene differ by up to 6–8 % in peak (exactly equal
-//! for every other scheme), and the cubic profile changes with the slab thickness. The variant
-//! `gsph1-cubictol`, which zeroes slopes below 1e-8 (V_i + V_j)/Δs first, restores the mirror
-//! symmetry to round-off (rows "mirror symmetry").
+//! **Cubic interpolant on a lattice.** The library's `Cubic` uses the cubic only where both
+//! slopes are significant (|V'_k| Δs > 10⁻⁶ (V_i + V_j)) and agree in sign, so the round-off
+//! slopes of the uniform regions select the linear interpolant: the two mirror-image interfaces
+//! of the scene agree to round-off for every scheme (rows "mirror-image interfaces").
 //!
 //! Every scheme's net force Σ m_i a_i must vanish to round-off: |Σ m a| / Σ m |a| < 1e-12. Far
 //! from the step (more than 8 h_l from both interfaces; in 1-D the η = 2 schemes have no such
@@ -80,11 +77,12 @@
 use std::path::Path;
 
 use gsph::nalgebra::SVector;
-use gsph::select::SchemeVisitor;
+use gsph::select::{SchemeSpec, SchemeVisitor};
 use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, RunConfig, Simulation};
 
 use crate::plot::{Cell, Figure, Panel, Series, Style};
 use crate::report::{Cmp, Row};
+use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 /// γ of the paper's tests (§4).
 pub const GAMMA: f64 = 5.0 / 3.0;
@@ -109,16 +107,15 @@ pub const SPH_PEAK_RANGE: (f64, f64) = (0.13, 0.26);
 pub const CUBIC_2D_MAX_RATIO: f64 = 0.5;
 
 /// The schemes of the figure (library specs, and the variants of [`crate::variants`]).
-pub const SCHEMES: [&str; 9] = [
-    "sph-eq10",
+pub const SCHEMES: [&str; 8] = [
+    SPH_EQ10,
     "sph",
     "cw03/exact",
-    "cw03-gauss",
+    CW03_GAUSS,
     "gsph1/exact/linear",
     "gsph1/exact/cubic",
-    "gsph2/exact/linear",
-    "gsph2/exact/cubic",
-    "gsph1-cubictol",
+    "gsph2/exact/linear/minmod",
+    "gsph2/exact/cubic/minmod",
 ];
 
 /// One density step: dimension (1 or 2), density ratio R, light resolution a (Δ_l = 1/a).
@@ -306,7 +303,8 @@ struct Raw<const D: usize> {
 
 impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
     type Output = Result<Raw<D>, String>;
-    fn visit<S: ForceScheme<f64, D>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<f64, D>>(self, scheme: S) -> Self::Output {
+        let eta = scheme.eta();
         let sc = self.scene;
         let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
         let n = sc.x.len();
@@ -498,8 +496,12 @@ fn run_dim<const D: usize>(name: &str, case: Case) -> Result<Profile, String> {
             scene: &scene,
             case,
         },
-    )??;
-    raw.name = short(name);
+    )
+    .map_err(|e| e.to_string())??;
+    raw.name = name
+        .parse::<SchemeSpec>()
+        .map_err(|e| e.to_string())?
+        .to_string();
     Ok(analyse(case, &scene, &raw))
 }
 
@@ -528,8 +530,6 @@ pub fn all_profiles(cfg: &Config) -> Result<Vec<Profile>, String> {
     Ok(out)
 }
 
-use crate::variants::short;
-
 /// The rows (claims, metrics, thresholds) of Fig. 1 from measured profiles.
 pub fn rows(profiles: &[Profile]) -> Vec<Row> {
     let mut out = Vec::new();
@@ -544,19 +544,17 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         let of = |prefix: &str| -> Vec<&Profile> {
             profiles
                 .iter()
-                .filter(|p| {
-                    p.case.dim == dim && p.case.ratio == ratio && short(&p.scheme) == prefix
-                })
+                .filter(|p| p.case.dim == dim && p.case.ratio == ratio && p.scheme == prefix)
                 .collect()
         };
         let finest = |v: &[&Profile]| -> Option<Profile> {
             v.iter().max_by_key(|p| p.case.a).map(|p| (*p).clone())
         };
-        let Some(sph) = finest(&of("sph-eq10")) else {
+        let Some(sph) = finest(&of(SPH_EQ10)) else {
             continue;
         };
         let res = format!("a={}", sph.case.a);
-        for reference in ["sph-eq10", "sph"] {
+        for reference in [SPH_EQ10, "sph"] {
             let sph_all = of(reference);
             let Some(sph) = finest(&sph_all) else {
                 continue;
@@ -581,7 +579,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
                 format!("max light-row a_n h_l rho_l/P ({res})"),
                 sph.peak_light,
                 // The issue's range is for Eq. 10 at 1:2; grad-h SPH is reported.
-                if ratio == 2.0 && reference == "sph-eq10" {
+                if ratio == 2.0 && reference == SPH_EQ10 {
                     Cmp::Within(SPH_PEAK_RANGE.0, SPH_PEAK_RANGE.1)
                 } else {
                     Cmp::Info
@@ -635,13 +633,12 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         }
         for other in [
             "sph",
-            "cw03",
-            "cw03-gauss",
-            "gsph1-linear",
-            "gsph1-cubic",
-            "gsph2-linear",
-            "gsph2-cubic",
-            "gsph1-cubictol",
+            "cw03/exact",
+            CW03_GAUSS,
+            "gsph1/exact/linear",
+            "gsph1/exact/cubic",
+            "gsph2/exact/linear/minmod",
+            "gsph2/exact/cubic/minmod",
         ] {
             let Some(g) = finest(&of(other)) else {
                 continue;
@@ -650,21 +647,21 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             // Asserted at 1:2, where the issue's expectations are; 1:10 is reported.
             let cmp = match other {
                 _ if ratio != 2.0 => Cmp::Info,
-                "sph" | "cw03" | "cw03-gauss" | "gsph1-cubictol" => Cmp::Info,
-                "gsph1-cubic" | "gsph2-cubic" if dim == 2 => Cmp::Below(CUBIC_2D_MAX_RATIO),
+                "sph" | "cw03/exact" | CW03_GAUSS => Cmp::Info,
+                "gsph1/exact/cubic" | "gsph2/exact/cubic/minmod" if dim == 2 => {
+                    Cmp::Below(CUBIC_2D_MAX_RATIO)
+                }
                 _ => Cmp::Below(1.0),
             };
             out.push(Row::new(
                 "fig1",
-                format!("{other}/sph-eq10"),
+                format!("{other} vs {SPH_EQ10}"),
                 if other == "sph" {
                     format!("{tag}: grad-h SPH vs Eq. 10")
-                } else if other == "cw03-gauss" {
+                } else if other == CW03_GAUSS {
                     format!("{tag}: diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)")
-                } else if other == "cw03" {
+                } else if other == "cw03/exact" {
                     format!("{tag}: CW03 (SPH momentum form and kernel) vs SPH")
-                } else if other == "gsph1-cubictol" {
-                    format!("{tag}: diagnostic: cubic with round-off slopes zeroed")
                 } else {
                     format!("{tag}: I02 GSPH's spurious force is below SPH's")
                 },
@@ -686,12 +683,9 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             ));
         }
         // Conservation and far field: the worst scheme (finest resolution).
-        let all: Vec<Profile> = SCHEMES
-            .iter()
-            .filter_map(|s| finest(&of(&short(s))))
-            .collect();
+        let all: Vec<Profile> = SCHEMES.iter().filter_map(|s| finest(&of(s))).collect();
         let worst = |f: &dyn Fn(&Profile) -> f64| -> (f64, String) {
-            all.iter().map(|p| (f(p), short(&p.scheme))).fold(
+            all.iter().map(|p| (f(p), p.scheme.clone())).fold(
                 (f64::NEG_INFINITY, String::new()),
                 |a, b| {
                     if b.0 > a.0 { b } else { a }
@@ -735,31 +729,15 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             Cmp::Info,
         ));
         let mirror = |p: &Profile| (p.peak_b / p.peak_a - 1.0).abs();
-        let (v, who) = worst(&|p| {
-            if p.scheme == "gsph1-cubictol" {
-                0.0
-            } else {
-                mirror(p)
-            }
-        });
+        let (v, who) = worst(&mirror);
         out.push(Row::new(
             "fig1",
             format!("library (worst {who})"),
-            format!("{tag}: the two mirror-image interfaces agree (cubic: round-off switch)"),
+            format!("{tag}: the two mirror-image interfaces agree"),
             "|peak_B/peak_A - 1|",
             v,
             Cmp::Info,
         ));
-        if let Some(p) = all.iter().find(|p| p.scheme == "gsph1-cubictol") {
-            out.push(Row::new(
-                "fig1",
-                "gsph1-cubictol",
-                format!("{tag}: mirror symmetry with round-off slopes zeroed"),
-                "|peak_B/peak_A - 1|",
-                mirror(p),
-                Cmp::Info,
-            ));
-        }
     }
     out
 }
@@ -793,17 +771,7 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
             for r in &p.rows {
                 csv.push_str(&format!(
                     "{},{},{},{},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e},{:.12e},{:.6e}\n",
-                    short(&p.scheme),
-                    dim,
-                    ratio,
-                    a_max,
-                    p.h_l,
-                    r.s,
-                    r.a,
-                    r.a_max,
-                    r.rho,
-                    r.p,
-                    r.h
+                    p.scheme, dim, ratio, a_max, p.h_l, r.s, r.a, r.a_max, r.rho, r.p, r.h
                 ));
             }
         }
@@ -816,19 +784,19 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
         // gsph2 equals gsph1 in this static state (P* = P0 for any reconstruction of ρ);
         // the diagnostic cubic is in the CSV only.
         const PLOTTED: [&str; 6] = [
-            "sph-eq10",
+            SPH_EQ10,
             "sph",
-            "cw03",
-            "cw03-gauss",
-            "gsph1-linear",
-            "gsph1-cubic",
+            "cw03/exact",
+            CW03_GAUSS,
+            "gsph1/exact/linear",
+            "gsph1/exact/cubic",
         ];
         let accel: Vec<Series> = set
             .iter()
             .filter(|p| PLOTTED.contains(&p.scheme.as_str()))
             .enumerate()
             .map(|(k, p)| Series {
-                label: short(&p.scheme),
+                label: p.scheme.clone(),
                 points: p.rows.iter().filter(window).map(|r| (r.s, r.a)).collect(),
                 style: Style::LineMarkers,
                 colour: k,
@@ -854,8 +822,8 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>, St
         }));
         let mut dp = Vec::new();
         for (k, p) in set.iter().enumerate() {
-            let sn = short(&p.scheme);
-            if sn == "sph-eq10" || sn == "gsph1-linear" {
+            let sn = &p.scheme;
+            if sn == SPH_EQ10 || sn == "gsph1/exact/linear" {
                 dp.push(Series {
                     label: format!("rho/rho_l {sn}"),
                     points: p.rows.iter().filter(window).map(|r| (r.s, r.rho)).collect(),

@@ -27,22 +27,22 @@
 //! putting two layers in pressure equilibrium ([`Equilibrium::Layer`]). The perturbation is
 //! Eq. 19 (upper layer) and Eq. 20 (lower layer) evaluated at the lattice positions,
 //! A = 0.01π, κ = 2. t_sc = L_y / c_u = π/2. The schemes are the library's defaults
-//! (`sph`, `cw03/exact`, `gsph1/exact/linear`, `gsph2/exact/linear`), adaptive h.
+//! (`sph`, `cw03/exact`, `gsph1/exact/linear`, `gsph2/exact/linear/minmod`), adaptive h.
 //!
 //! # Schemes, and a measured kernel dependence
 //!
-//! `sph` (library default, grad-h terms, KDK), `sph-eq10` (the paper's Eq. 10), `cw03/exact`
+//! `sph` (library default, grad-h terms, KDK), `sph/eta=1.2/gradh=off` (the paper's Eq. 10), `cw03/exact`
 //! (library: standard SPH's M4 kernel and η = 1.2, literally "the same momentum equation of the
 //! standard SPH, but an RPS instead of the artificial viscosity"), `gsph1/exact/linear`,
-//! `gsph2/exact/linear`, and the diagnostic `cw03-gauss` (CW03 with the Gaussian kernel of the
+//! `gsph2/exact/linear`, and the diagnostic `cw03/exact/kernel=gaussian/eta=1.5` (CW03 with the Gaussian kernel of the
 //! I02 GSPH families at η = 1.5, see [`crate::variants`]), reported but not asserted.
 //!
 //! Both SPH forms and the library's `cw03/exact` damp and invert the interface as the issue
 //! expects (asserted), I02 GSPH keeps it (asserted). **Kernel dependence (measured):** with the
-//! Gaussian kernel at η = 1.5, CW03 does **not** damp: `cw03-gauss` has ratio ≈ 0.92 at
+//! Gaussian kernel at η = 1.5, CW03 does **not** damp: `cw03/exact/kernel=gaussian/eta=1.5` has ratio ≈ 0.92 at
 //! 2.7 t_sc and 0.85 at 4 t_sc at N = 2520 (0.96 and 0.92 at N = 10080), while the same
 //! momentum form with M4 at η = 1.2 reaches 0.13 at 2.7 t_sc. Standard SPH with the Gaussian at
-//! η = 1.5 (the variant `sph-gauss`, a diagnostic, not in [`SCHEMES`]) also damps much less
+//! η = 1.5 (the variant `sph/kernel=gaussian/eta=1.5`, a diagnostic, not in [`SCHEMES`]) also damps much less
 //! (0.865 at 2.7 t_sc). So the kernel (and η), not the Riemann solver, decides whether the
 //! SPH momentum form damps the interface; the static force of Fig. 1 is comparable for these
 //! schemes, so the difference is in how the force responds to the interface's curvature.
@@ -66,6 +66,7 @@ use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, Real, RunConfig, 
 
 use crate::plot::{Cell, Figure, Panel, Scatter, Series, Style};
 use crate::report::{Cmp, Row};
+use crate::variants::{CW03_GAUSS, SPH_EQ10, SPH_GAUSS};
 
 /// γ of the paper's tests.
 pub const GAMMA: f64 = 5.0 / 3.0;
@@ -83,15 +84,15 @@ pub const NX_DEFAULT: usize = 40;
 /// The larger resolution of the ignored test.
 pub const NX_LARGE: usize = 80;
 
-/// The schemes of the figure: the library's specs, `sph-eq10` and the diagnostic `cw03-gauss`,
+/// The schemes of the figure: the library's specs, `sph/eta=1.2/gradh=off` and the diagnostic `cw03/exact/kernel=gaussian/eta=1.5`,
 /// the simplest GSPH with the Gaussian kernel of the GSPH families (see [`crate::variants`]).
 pub const SCHEMES: [&str; 6] = [
     "sph",
-    "sph-eq10",
+    SPH_EQ10,
     "cw03/exact",
-    "cw03-gauss",
+    CW03_GAUSS,
     "gsph1/exact/linear",
-    "gsph2/exact/linear",
+    "gsph2/exact/linear/minmod",
 ];
 
 /// Thresholds of the issue (not to be tuned).
@@ -340,7 +341,8 @@ struct Run<'a> {
 
 impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
     type Output = Result<(DampingRun, Vec<Snapshot>), String>;
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) -> Self::Output {
+        let eta = scheme.eta();
         let sc = scene(&self.lay);
         let n = sc.x.len();
         let eos = IdealGas::new(T::c(GAMMA)).map_err(|e| e.to_string())?;
@@ -461,10 +463,9 @@ pub fn run_damping_full<T: Real>(
 }
 
 /// The damping test with a scheme built by the caller (any [`ForceScheme`], e.g. a variant
-/// with another kernel or viscosity); `eta` sets the initial h = η √(m/ρ).
+/// with another kernel or viscosity); its η sets the initial h = η √(m/ρ).
 pub fn run_scheme<T: Real, S: ForceScheme<T, 2>>(
     scheme: S,
-    eta: f64,
     nx: usize,
     t_end_over_tsc: f64,
     snap_times: &[f64],
@@ -476,7 +477,7 @@ pub fn run_scheme<T: Real, S: ForceScheme<T, 2>>(
         snaps: snap_times,
         eq,
     }
-    .visit(scheme, eta)
+    .visit(scheme)
 }
 
 /// The damping test in f64 (for speed–accuracy charts): ratio and kinetic energy over time.
@@ -505,8 +506,6 @@ pub struct SchemeRun {
     pub snapshots: Vec<Snapshot>,
 }
 
-use crate::variants::short;
-
 /// Runs the named scheme (a spec or a variant of [`crate::variants`]) to 4 t_sc at `nx`.
 pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun, String> {
     let (run, snapshots) = crate::variants::visit::<f64, 2, _>(
@@ -517,9 +516,13 @@ pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun, St
             snaps: &SNAPSHOTS,
             eq,
         },
-    )??;
+    )
+    .map_err(|e| e.to_string())??;
     Ok(SchemeRun {
-        label: short(name),
+        label: name
+            .parse::<SchemeSpec>()
+            .map_err(|e| e.to_string())?
+            .to_string(),
         run,
         snapshots,
     })
@@ -536,25 +539,25 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
     let mut out = Vec::new();
     let sphs: Vec<&SchemeRun> = runs
         .iter()
-        .filter(|r| r.label == "sph" || r.label == "sph-eq10")
+        .filter(|r| r.label == "sph" || r.label == SPH_EQ10)
         .collect();
     for r in runs {
         let d = &r.run;
         let name = r.label.as_str();
         let n_tag = format!("N={}", d.n);
         match name {
-            "sph" | "sph-eq10" | "cw03" | "cw03-gauss" | "sph-gauss" => {
+            "sph" | SPH_EQ10 | "cw03/exact" | CW03_GAUSS | SPH_GAUSS => {
                 // The Gaussian-kernel variants are diagnostics (kernel dependence, see the
                 // module docs): reported, not asserted.
-                let diagnostic = name.ends_with("-gauss");
+                let diagnostic = name == CW03_GAUSS || name == SPH_GAUSS;
                 out.push(Row::new(
                     "fig2",
                     name,
                     match name {
                         "sph" => "SPH (grad-h) damps the interface (ratio < 0.2 before 3.2 t_sc)",
-                        "sph-eq10" => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
-                        "cw03" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
-                        "cw03-gauss" => {
+                        SPH_EQ10 => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
+                        "cw03/exact" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
+                        CW03_GAUSS => {
                             "diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)"
                         }
                         _ => "diagnostic: standard SPH with the Gaussian kernel (eta 1.5)",

@@ -5,6 +5,7 @@
 
 use paper_checks::fig1::{self, Case, Config};
 use paper_checks::report::{Cmp, Row, assert_all, table};
+use paper_checks::variants::SPH_EQ10;
 
 #[test]
 fn fig1_claims_hold() {
@@ -20,7 +21,7 @@ fn fig1_claims_hold() {
 #[test]
 fn no_step_no_repulsion() {
     let p = fig1::profile(
-        "sph-eq10",
+        SPH_EQ10,
         Case {
             dim: 2,
             ratio: 1.0,
@@ -54,7 +55,7 @@ fn no_step_no_repulsion() {
 #[test]
 fn sph_profile_scales_as_one_over_h() {
     let a = fig1::profile(
-        "sph-eq10",
+        SPH_EQ10,
         Case {
             dim: 1,
             ratio: 2.0,
@@ -63,7 +64,7 @@ fn sph_profile_scales_as_one_over_h() {
     )
     .unwrap();
     let b = fig1::profile(
-        "sph-eq10",
+        SPH_EQ10,
         Case {
             dim: 1,
             ratio: 2.0,

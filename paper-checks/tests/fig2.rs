@@ -7,15 +7,17 @@
 
 use paper_checks::fig2::{self, DampingRun, Equilibrium, NX_DEFAULT, NX_LARGE};
 use paper_checks::report::{assert_all, table};
+use paper_checks::variants::SPH_EQ10;
 
-/// Every asserted scheme of the figure (the diagnostic `cw03-gauss`, an info row only, is run
-/// by the main job: `cargo run --release -p paper-checks -- --check fig2`).
+/// Every asserted scheme of the figure (the diagnostic `cw03/exact/kernel=gaussian/eta=1.5`,
+/// an info row only, is run by the main job: `cargo run --release -p paper-checks -- --check
+/// fig2`).
 const TESTED: [&str; 5] = [
     "sph",
-    "sph-eq10",
+    SPH_EQ10,
     "cw03/exact",
     "gsph1/exact/linear",
-    "gsph2/exact/linear",
+    "gsph2/exact/linear/minmod",
 ];
 
 fn run(names: &[&str], nx: usize) {
@@ -41,7 +43,7 @@ fn fig2_claims_hold() {
 /// SPH's M4 kernel, η = 1.2) is asserted at N = 2520 in `fig2_claims_hold`; this checks it at
 /// the larger resolution, nx = 80 (N = 10080), and is expected to pass (measured: ratio < 0.2
 /// from 2.41 t_sc, 0.086 at 2.7 t_sc, −0.26 at 4 t_sc; with the Gaussian at η = 1.5, the
-/// variant `cw03-gauss`, CW03 did not damp: ratio ≈ 0.96 at 2.7 t_sc at N = 10080).
+/// variant `cw03/exact/kernel=gaussian/eta=1.5`, CW03 did not damp: ratio ≈ 0.96 at 2.7 t_sc at N = 10080).
 /// About 25 s in release (991 steps), which would lengthen the default run by half, so ignored:
 /// `cargo test --release -p paper-checks --test fig2 -- --ignored cw03`.
 #[test]

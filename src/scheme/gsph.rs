@@ -168,22 +168,20 @@ where
 {
     type Workspace = GsphWorkspace<T, D>;
 
+    /// The canonical [`crate::select::SchemeSpec`] name of the scheme (see
+    /// [`crate::select`]): family, solver, interpolant, limiter (second order), then the η, σ
+    /// and kernel that differ from the family's defaults in `D` dimensions.
     fn name(&self) -> String {
-        let is_cw03 = self.interpolant.name() == "point" && self.kernel_scale == 1.0;
-        let family = match (is_cw03, self.order) {
-            (true, Order::First) => "cw03".to_string(),
-            (true, Order::Second) => "cw03-2".to_string(),
-            (false, Order::First) => "gsph1".to_string(),
-            (false, Order::Second) => "gsph2".to_string(),
+        let parts = crate::select::GsphParts {
+            kernel: self.kernel.name(),
+            interp: self.interpolant.name(),
+            solver: self.solver.name(),
+            limiter: self.limiter.name(),
+            order: self.order,
+            sigma: self.kernel_scale,
+            eta: self.h_mode.eta(),
         };
-        let mut s = format!("{family}/{}", self.solver.name());
-        if !is_cw03 {
-            s += &format!("/{}", self.interpolant.name());
-        }
-        if self.order == Order::Second {
-            s += &format!("/{}", self.limiter.name());
-        }
-        s
+        crate::select::gsph_name(&parts, D)
     }
 
     fn eta(&self) -> f64 {

@@ -118,8 +118,17 @@ pub struct SphPacked<T: Real, const D: usize> {
 impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K> {
     type Workspace = StandardWorkspace<T, D>;
 
+    /// The canonical [`crate::select::SchemeSpec`] name of the scheme (see
+    /// [`crate::select`]): `sph`, then the kernel, η, grad-h and Balsara settings that differ
+    /// from the defaults in `D` dimensions.
     fn name(&self) -> String {
-        format!("sph/{}", self.kernel.name())
+        crate::select::sph_name(
+            self.kernel.name(),
+            self.h_mode.eta(),
+            self.grad_h,
+            self.viscosity.balsara,
+            D,
+        )
     }
 
     fn uses_reverse(&self) -> bool {

@@ -10,5 +10,6 @@ mod limiter;
 mod neighbours;
 mod riemann;
 mod schemes;
+mod select;
 mod sod;
 mod validation;

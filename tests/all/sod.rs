@@ -16,8 +16,8 @@ struct Sod(usize);
 
 impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = (f64, Vec<(f64, f64)>);
-    fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
-        let tube = ShockTube::<T, 1>::sod(self.0, eta).unwrap();
+    fn visit<S: ForceScheme<T, 1>>(self, scheme: S) -> Self::Output {
+        let tube = ShockTube::<T, 1>::sod(self.0, scheme.eta()).unwrap();
         let mut sim = tube.simulation(scheme, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
         let l1 = l1_errors(&tube.exact, &sim.particles, 0.2).rho;

@@ -29,7 +29,7 @@ use std::time::Instant;
 
 use gsph::integrate::task_times;
 use gsph::scene::{ShockTube, l1_errors};
-use gsph::select::{Family, InterpKind, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::select::{Family, SchemeSpec, SchemeVisitor, SolverKind};
 use gsph::{ForceScheme, Real, RunConfig};
 use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
@@ -71,7 +71,7 @@ impl Precision {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Variant {
     spec: SchemeSpec,
     precision: Precision,
@@ -79,10 +79,10 @@ struct Variant {
 
 impl Variant {
     fn label(&self) -> String {
-        format!("{} {}", self.spec.label(), self.precision.as_str())
+        format!("{} {}", self.spec, self.precision.as_str())
     }
     fn order(&self) -> &'static str {
-        match self.spec.family {
+        match self.spec.family() {
             Family::Gsph2 => "2",
             Family::Sph => "-",
             _ => "1",
@@ -90,17 +90,10 @@ impl Variant {
     }
 }
 
-fn spec(family: Family, solver: SolverKind, interp: InterpKind) -> SchemeSpec {
-    SchemeSpec {
-        family,
-        solver,
-        interp,
-    }
-}
-
-fn v(family: Family, solver: SolverKind, interp: InterpKind, precision: Precision) -> Variant {
+/// The variant of a scheme name (a [`SchemeSpec`]) in a precision.
+fn v(name: &str, precision: Precision) -> Variant {
     Variant {
-        spec: spec(family, solver, interp),
+        spec: name.parse().expect("the variants are valid scheme names"),
         precision,
     }
 }
@@ -113,34 +106,34 @@ const SOLVERS: [SolverKind; 4] = [
 ];
 
 fn variants(quick: bool) -> Vec<Variant> {
-    use Family::*;
-    use InterpKind::*;
     use Precision::*;
-    use SolverKind::*;
     if quick {
-        return vec![
-            v(Sph, Exact, Linear, F64),
-            v(Cw03, Exact, Linear, F64),
-            v(Gsph1, Exact, Linear, F64),
-            v(Gsph2, Exact, Linear, F64),
-            v(Gsph2, VanLeer, Linear, F64),
-            v(Gsph2, Hllc, Linear, F64),
-            v(Gsph2, Acoustic, Linear, F64),
-            v(Gsph2, Exact, Cubic, F64),
-            v(Gsph1, Exact, Cubic, F64),
-            v(Gsph2, Exact, Linear, F32),
-        ];
+        return [
+            "sph",
+            "cw03/exact",
+            "gsph1/exact/linear",
+            "gsph2/exact/linear",
+            "gsph2/vanleer/linear",
+            "gsph2/hllc/linear",
+            "gsph2/acoustic/linear",
+            "gsph2/exact/cubic",
+            "gsph1/exact/cubic",
+        ]
+        .iter()
+        .map(|name| v(name, F64))
+        .chain([v("gsph2/exact/linear", F32)])
+        .collect();
     }
     let mut out = Vec::new();
     for precision in [F64, F32] {
-        out.push(v(Sph, Exact, Linear, precision));
+        out.push(v("sph", precision));
         for s in SOLVERS {
-            out.push(v(Cw03, s, Linear, precision));
+            out.push(v(&format!("cw03/{s}"), precision));
         }
-        for family in [Gsph1, Gsph2] {
-            for interp in [Linear, Cubic] {
+        for family in ["gsph1", "gsph2"] {
+            for interp in ["linear", "cubic"] {
                 for s in SOLVERS {
-                    out.push(v(family, s, interp, precision));
+                    out.push(v(&format!("{family}/{s}/{interp}"), precision));
                 }
             }
         }
@@ -243,8 +236,8 @@ struct Sod {
 
 impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = Result<Outcome, String>;
-    fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
-        let tube = ShockTube::<T, 1>::sod(self.n, eta).map_err(|e| e.to_string())?;
+    fn visit<S: ForceScheme<T, 1>>(self, scheme: S) -> Self::Output {
+        let tube = ShockTube::<T, 1>::sod(self.n, scheme.eta()).map_err(|e| e.to_string())?;
         let n = tube.particles.len();
         let mut sim = tube
             .simulation(scheme, RunConfig::default())
@@ -336,16 +329,11 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
             "{},{},{},{},{},{},{},{},",
             r.test.as_str(),
             csv_escape(&r.variant.label()),
-            sp.family.as_str(),
-            if sp.family == Family::Sph {
-                "-"
-            } else {
-                sp.solver.as_str()
-            },
-            if matches!(sp.family, Family::Gsph1 | Family::Gsph2) {
-                sp.interp.as_str()
-            } else {
-                "-"
+            sp.family().as_str(),
+            sp.solver().map_or("-", |s| s.as_str()),
+            match sp.interp() {
+                Some(i) if matches!(sp.family(), Family::Gsph1 | Family::Gsph2) => i.as_str(),
+                _ => "-",
             },
             r.variant.order(),
             r.variant.precision.as_str(),
@@ -493,9 +481,7 @@ fn figure(
     threads: usize,
 ) -> Figure {
     use Family::*;
-    use InterpKind::*;
     use Precision::*;
-    use SolverKind::*;
     let front = |t: Test| -> &[(f64, f64)] {
         fronts
             .iter()
@@ -508,7 +494,7 @@ fn figure(
     for f in [Sph, Cw03, Gsph1, Gsph2] {
         let pts: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| r.test == Test::Sod && r.variant.spec.family == f)
+            .filter(|r| r.test == Test::Sod && r.variant.spec.family() == f)
             .filter_map(Row::point)
             .collect();
         if !pts.is_empty() {
@@ -521,19 +507,22 @@ fn figure(
         }
     }
     let families = [
-        v(Sph, Exact, Linear, F64),
-        v(Cw03, Exact, Linear, F64),
-        v(Gsph1, Exact, Linear, F64),
-        v(Gsph2, Exact, Linear, F64),
+        v("sph", F64),
+        v("cw03/exact", F64),
+        v("gsph1/exact/linear", F64),
+        v("gsph2/exact/linear", F64),
     ];
-    let solvers: Vec<Variant> = SOLVERS.iter().map(|&s| v(Gsph2, s, Linear, F64)).collect();
+    let solvers: Vec<Variant> = SOLVERS
+        .iter()
+        .map(|s| v(&format!("gsph2/{s}/linear"), F64))
+        .collect();
     let interp = [
-        v(Gsph2, Exact, Linear, F64),
-        v(Gsph2, Exact, Cubic, F64),
-        v(Gsph1, Exact, Cubic, F64),
-        v(Gsph2, Exact, Linear, F32),
-        v(Gsph2, Exact, Cubic, F32),
-        v(Gsph1, Exact, Linear, F32),
+        v("gsph2/exact/linear", F64),
+        v("gsph2/exact/cubic", F64),
+        v("gsph1/exact/cubic", F64),
+        v("gsph2/exact/linear", F32),
+        v("gsph2/exact/cubic", F32),
+        v("gsph1/exact/linear", F32),
     ];
     let sod_front = front(Test::Sod);
     let mut cells = vec![
