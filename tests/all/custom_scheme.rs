@@ -115,7 +115,7 @@ fn downstream_scheme_runs_with_the_driver() {
     .unwrap();
     assert_eq!(
         ForceScheme::<f64, 2>::name(&sim.scheme),
-        "cw03/exact+cooling"
+        "cw03/exact/kernel=gaussian/eta=1.5+cooling"
     );
     let mut expected = 1.0;
     for _ in 0..20 {

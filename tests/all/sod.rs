@@ -42,10 +42,10 @@ fn l1(spec: &str, n: usize) -> f64 {
 /// (scheme, L1 threshold at 300, 600, 1200)
 const CASES: [(&str, [f64; 3]); 5] = [
     ("sph", [8.2e-3, 4.1e-3, 2.0e-3]),
-    ("cw03", [1.03e-2, 6.2e-3, 3.7e-3]),
-    ("gsph1", [1.35e-2, 8.4e-3, 5.0e-3]),
-    ("gsph2/exact/linear", [6.6e-3, 3.4e-3, 1.7e-3]),
-    ("gsph2/exact/cubic", [5.6e-3, 2.7e-3, 1.35e-3]),
+    ("cw03/exact", [1.03e-2, 6.2e-3, 3.7e-3]),
+    ("gsph1/exact/linear", [1.35e-2, 8.4e-3, 5.0e-3]),
+    ("gsph2/exact/linear/minmod", [6.6e-3, 3.4e-3, 1.7e-3]),
+    ("gsph2/exact/cubic/minmod", [5.6e-3, 2.7e-3, 1.35e-3]),
 ];
 
 const N: [usize; 3] = [300, 600, 1200];
@@ -80,7 +80,11 @@ fn sod_l1_thresholds_and_convergence() {
         }
     }
     let get = |name: &str| results.iter().find(|r| r.0 == name).unwrap().1;
-    let (g2, g1, sph) = (get("gsph2/exact/linear"), get("gsph1"), get("sph"));
+    let (g2, g1, sph) = (
+        get("gsph2/exact/linear/minmod"),
+        get("gsph1/exact/linear"),
+        get("sph"),
+    );
     for k in 0..3 {
         assert!(
             g2[k] < g1[k] && g2[k] < sph[k],
@@ -98,7 +102,7 @@ fn sod_l1_thresholds_and_convergence() {
 /// and the shock).
 #[test]
 fn sod_f32_matches_f64() {
-    for name in ["sph", "gsph2"] {
+    for name in ["sph", "gsph2/exact/linear/minmod"] {
         let spec: SchemeSpec = name.parse().unwrap();
         let (l64, p64) = spec.visit::<f64, 1, _>(Sod(600));
         let (l32, p32) = spec.visit::<f32, 1, _>(Sod(600));
