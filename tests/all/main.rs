@@ -11,5 +11,6 @@ mod neighbours;
 mod riemann;
 mod scene;
 mod schemes;
+mod select;
 mod sod;
 mod validation;

@@ -16,9 +16,9 @@ struct Sod(usize);
 
 impl<T: Real> SchemeVisitor<T, 1> for Sod {
     type Output = (f64, Vec<(f64, f64)>);
-    fn visit<S: ForceScheme<T, 1>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<T, 1>>(self, scheme: S) -> Self::Output {
         let sod = ShockTube::sod();
-        let tube = sod.scene::<T, 1>(self.0, eta).unwrap();
+        let tube = sod.scene::<T, 1>(self.0, scheme.eta()).unwrap();
         let mut sim = tube.simulation(scheme, RunConfig::default()).unwrap();
         sim.run_until(0.2, |_| true).unwrap();
         let l1 = l1_errors(sod.exact(), sim.particles(), 0.2).rho;
@@ -43,10 +43,10 @@ fn l1(spec: &str, n: usize) -> f64 {
 /// (scheme, L1 threshold at 300, 600, 1200)
 const CASES: [(&str, [f64; 3]); 5] = [
     ("sph", [8.2e-3, 4.1e-3, 2.0e-3]),
-    ("cw03", [1.03e-2, 6.2e-3, 3.7e-3]),
-    ("gsph1", [1.35e-2, 8.4e-3, 5.0e-3]),
-    ("gsph2/exact/linear", [6.6e-3, 3.4e-3, 1.7e-3]),
-    ("gsph2/exact/cubic", [5.6e-3, 2.7e-3, 1.35e-3]),
+    ("cw03/exact", [1.03e-2, 6.2e-3, 3.7e-3]),
+    ("gsph1/exact/linear", [1.35e-2, 8.4e-3, 5.0e-3]),
+    ("gsph2/exact/linear/minmod", [6.6e-3, 3.4e-3, 1.7e-3]),
+    ("gsph2/exact/cubic/minmod", [5.6e-3, 2.7e-3, 1.35e-3]),
 ];
 
 const N: [usize; 3] = [300, 600, 1200];
@@ -81,7 +81,11 @@ fn sod_l1_thresholds_and_convergence() {
         }
     }
     let get = |name: &str| results.iter().find(|r| r.0 == name).unwrap().1;
-    let (g2, g1, sph) = (get("gsph2/exact/linear"), get("gsph1"), get("sph"));
+    let (g2, g1, sph) = (
+        get("gsph2/exact/linear/minmod"),
+        get("gsph1/exact/linear"),
+        get("sph"),
+    );
     for k in 0..3 {
         assert!(
             g2[k] < g1[k] && g2[k] < sph[k],
@@ -99,7 +103,7 @@ fn sod_l1_thresholds_and_convergence() {
 /// and the shock).
 #[test]
 fn sod_f32_matches_f64() {
-    for name in ["sph", "gsph2"] {
+    for name in ["sph", "gsph2/exact/linear/minmod"] {
         let spec: SchemeSpec = name.parse().unwrap();
         let (l64, p64) = spec.visit::<f64, 1, _>(Sod(600));
         let (l32, p32) = spec.visit::<f32, 1, _>(Sod(600));

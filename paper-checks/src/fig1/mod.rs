@@ -36,21 +36,20 @@
 //! s is the distance from the interface, positive into the light side, a_n the acceleration
 //! component along the normal pointing into the light side, and **h_l = η (m/ρ_l)^{1/D} = η Δ_l,
 //! the nominal smoothing length of the light side with the scheme's own η** (M4 kernel:
-//! 1.2 for `sph-eq10`, 1.2 in 2-D and 2.0 in 1-D for the library's `sph` and `cw03`; Gaussian
+//! 1.2 for `sph/eta=1.2/gradh=off`, 1.2 in 2-D and 2.0 in 1-D for the library's `sph` and `cw03`; Gaussian
 //! kernel: 1.5). Positive a_n on the first light row is the repulsion of the paper (light
 //! particles pushed away from the step). The *peak* is the largest |row mean|
 //! of that quantity. Ratios between schemes compare **physical** accelerations on the same
 //! particle layout (units P₀/(ρ_l Δ_l), independent of η); the ratio of the normalised peaks is
-//! larger by η_GSPH/η_SPH (1.25 against `sph-eq10`) and is reported as well.
+//! larger by η_GSPH/η_SPH (1.25 against `sph/eta=1.2/gradh=off`) and is reported as well.
 //!
 //! # Schemes and what is asserted
 //!
-//! `sph-eq10` (the paper's Eq. 10: no grad-h terms, M4, η = 1.2) is the standard SPH of the
+//! `sph/eta=1.2/gradh=off` (the paper's Eq. 10: no grad-h terms, M4, η = 1.2) is the standard SPH of the
 //! figure; the library's default `sph` (grad-h terms) is measured too. Then `cw03/exact`
-//! (library: standard SPH's M4 kernel and η), the diagnostic `cw03-gauss` (CW03 with the
+//! (library: standard SPH's M4 kernel and η), the diagnostic `cw03/exact/kernel=gaussian/eta=1.5` (CW03 with the
 //! Gaussian kernel of the GSPH families, η = 1.5), I02 GSPH first and second order with the
-//! linear and the cubic interpolant, and the diagnostic `gsph1-cubictol` (see
-//! [`crate::variants`]). The CW03 rows are reported, not asserted. Second order equals first
+//! linear and the cubic interpolant (see [`crate::variants`]). The CW03 rows are reported, not asserted. Second order equals first
 //! order here to round-off: with P uniform and v = 0 the Riemann problems are contacts,
 //! P* = P₀ whatever the reconstructed densities.
 //!
@@ -67,9 +66,7 @@
 //! interpolant unless `V'_i V'_j > 0`, and also when a slope is at round-off level
 //! (|V'_k| Δs ≤ 10⁻⁶ (V_i + V_j)), as the slopes of the uniform regions of a lattice are. So
 //! the two mirror-image interfaces of this scene agree to round-off for every scheme (measured
-//! |peak_B/peak_A − 1| ≤ 2e-14, rows "mirror-image interfaces"), and the diagnostic
-//! `gsph1-cubictol`, which zeroes slopes below 1e-8 (V_i + V_j)/Δs before calling the
-//! library's cubic, gives the same forces as `gsph1-cubic` (rows "round-off slopes zeroed").
+//! |peak_B/peak_A − 1| ≤ 2e-14, rows "mirror-image interfaces").
 //!
 //! Every scheme's net force Σ m_i a_i must vanish to round-off: |Σ m a| / Σ m |a| < 1e-12. Far
 //! from the step (more than 8 h_l from both interfaces; in 1-D the η = 2 schemes have no such
@@ -88,6 +85,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
+use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 pub mod analysis;
 pub mod output;
@@ -123,16 +121,15 @@ pub const SPH_PEAK_RANGE: (f64, f64) = (0.13, 0.26);
 pub const CUBIC_2D_MAX_RATIO: f64 = 0.5;
 
 /// The schemes of the figure (library specs, and the variants of [`crate::variants`]).
-pub const SCHEMES: [&str; 9] = [
-    "sph-eq10",
+pub const SCHEMES: [&str; 8] = [
+    SPH_EQ10,
     "sph",
     "cw03/exact",
-    "cw03-gauss",
+    CW03_GAUSS,
     "gsph1/exact/linear",
     "gsph1/exact/cubic",
-    "gsph2/exact/linear",
-    "gsph2/exact/cubic",
-    "gsph1-cubictol",
+    "gsph2/exact/linear/minmod",
+    "gsph2/exact/cubic/minmod",
 ];
 
 /// One density step: dimension (1 or 2), density ratio R, light resolution a (Δ_l = 1/a).

@@ -6,6 +6,7 @@ use std::path::Path;
 use super::analysis::{Profile, ProfileRow};
 use crate::error::{Error, Result};
 use crate::plot::{Cell, Figure, Panel, Series, Style};
+use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 /// Writes `fig1_<case>.csv` (every scheme's profile at the finest resolution) and `fig1.png`.
 pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>> {
@@ -47,14 +48,13 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>> {
 
         let window = |r: &&ProfileRow| r.s.abs() <= 6.0;
         // gsph2 equals gsph1 in this static state (P* = P0 for any reconstruction of ρ);
-        // the diagnostic cubic is in the CSV only.
         const PLOTTED: [&str; 6] = [
-            "sph-eq10",
+            SPH_EQ10,
             "sph",
-            "cw03",
-            "cw03-gauss",
-            "gsph1-linear",
-            "gsph1-cubic",
+            "cw03/exact",
+            CW03_GAUSS,
+            "gsph1/exact/linear",
+            "gsph1/exact/cubic",
         ];
         let accel: Vec<Series> = set
             .iter()
@@ -88,7 +88,7 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>> {
         let mut dp = Vec::new();
         for (k, p) in set.iter().enumerate() {
             let sn = p.scheme.as_str();
-            if sn == "sph-eq10" || sn == "gsph1-linear" {
+            if sn == SPH_EQ10 || sn == "gsph1/exact/linear" {
                 dp.push(Series {
                     label: format!("rho/rho_l {sn}"),
                     points: p.rows.iter().filter(window).map(|r| (r.s, r.rho)).collect(),

@@ -7,6 +7,7 @@ use super::{
     CUBIC_2D_MAX_RATIO, FAR_BOUND, FAR_H, NET_FORCE_BOUND, RESOLUTION_TOL, SPH_PEAK_RANGE,
 };
 use crate::report::{Cmp, Row};
+use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 /// The rows (claims, metrics, thresholds) of Fig. 1 from measured profiles.
 pub fn rows(profiles: &[Profile]) -> Vec<Row> {
@@ -28,11 +29,11 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         let finest = |v: &[&Profile]| -> Option<Profile> {
             v.iter().max_by_key(|p| p.case.a).map(|p| (*p).clone())
         };
-        let Some(sph) = finest(&of("sph-eq10")) else {
+        let Some(sph) = finest(&of(SPH_EQ10)) else {
             continue;
         };
         let res = format!("a={}", sph.case.a);
-        for reference in ["sph-eq10", "sph"] {
+        for reference in [SPH_EQ10, "sph"] {
             let sph_all = of(reference);
             let Some(sph) = finest(&sph_all) else {
                 continue;
@@ -59,7 +60,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
                 format!("max light-row a_n h_l rho_l/P ({res})"),
                 sph.peak_light,
                 // The range is for Eq. 10 at 1:2; grad-h SPH and 1:10 are reported.
-                if ratio == 2.0 && reference == "sph-eq10" {
+                if ratio == 2.0 && reference == SPH_EQ10 {
                     Cmp::Within(SPH_PEAK_RANGE.0, SPH_PEAK_RANGE.1)
                 } else {
                     Cmp::Info
@@ -113,13 +114,12 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
         }
         for other in [
             "sph",
-            "cw03",
-            "cw03-gauss",
-            "gsph1-linear",
-            "gsph1-cubic",
-            "gsph2-linear",
-            "gsph2-cubic",
-            "gsph1-cubictol",
+            "cw03/exact",
+            CW03_GAUSS,
+            "gsph1/exact/linear",
+            "gsph1/exact/cubic",
+            "gsph2/exact/linear/minmod",
+            "gsph2/exact/cubic/minmod",
         ] {
             let Some(g) = finest(&of(other)) else {
                 continue;
@@ -128,21 +128,21 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             // Asserted at 1:2; 1:10 is reported (see the module docs).
             let cmp = match other {
                 _ if ratio != 2.0 => Cmp::Info,
-                "sph" | "cw03" | "cw03-gauss" | "gsph1-cubictol" => Cmp::Info,
-                "gsph1-cubic" | "gsph2-cubic" if dim == 2 => Cmp::Below(CUBIC_2D_MAX_RATIO),
+                "sph" | "cw03/exact" | CW03_GAUSS => Cmp::Info,
+                "gsph1/exact/cubic" | "gsph2/exact/cubic/minmod" if dim == 2 => {
+                    Cmp::Below(CUBIC_2D_MAX_RATIO)
+                }
                 _ => Cmp::Below(1.0),
             };
             out.push(Row::new(
                 "fig1",
-                format!("{other}/sph-eq10"),
+                format!("{other} vs {SPH_EQ10}"),
                 if other == "sph" {
                     format!("{tag}: grad-h SPH vs Eq. 10")
-                } else if other == "cw03-gauss" {
+                } else if other == CW03_GAUSS {
                     format!("{tag}: diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)")
-                } else if other == "cw03" {
+                } else if other == "cw03/exact" {
                     format!("{tag}: CW03 (SPH momentum form and kernel) vs SPH")
-                } else if other == "gsph1-cubictol" {
-                    format!("{tag}: diagnostic: cubic with round-off slopes zeroed")
                 } else {
                     format!("{tag}: I02 GSPH's spurious force is below SPH's")
                 },
@@ -210,13 +210,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             Cmp::Info,
         ));
         let mirror = |p: &Profile| (p.peak_b / p.peak_a - 1.0).abs();
-        let (v, who) = worst(&|p| {
-            if p.scheme == "gsph1-cubictol" {
-                0.0
-            } else {
-                mirror(p)
-            }
-        });
+        let (v, who) = worst(&mirror);
         out.push(Row::new(
             "fig1",
             format!("library (worst {who})"),
@@ -225,16 +219,6 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
             v,
             Cmp::Info,
         ));
-        if let Some(p) = all.iter().find(|p| p.scheme == "gsph1-cubictol") {
-            out.push(Row::new(
-                "fig1",
-                "gsph1-cubictol",
-                format!("{tag}: mirror symmetry with round-off slopes zeroed"),
-                "|peak_B/peak_A - 1|",
-                mirror(p),
-                Cmp::Info,
-            ));
-        }
     }
     out
 }

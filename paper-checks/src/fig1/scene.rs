@@ -2,7 +2,7 @@
 //! one force evaluation per scheme; the only place of the figure that names schemes.
 
 use gsph::nalgebra::SVector;
-use gsph::select::SchemeVisitor;
+use gsph::select::{SchemeSpec, SchemeVisitor};
 use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, RunConfig, Simulation};
 
 use super::analysis::{Profile, analyse};
@@ -100,7 +100,8 @@ pub(super) struct Raw<const D: usize> {
 
 impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
     type Output = Result<Raw<D>>;
-    fn visit<S: ForceScheme<f64, D>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<f64, D>>(self, scheme: S) -> Self::Output {
+        let eta = scheme.eta();
         let sc = self.scene;
         let eos = IdealGas::new(GAMMA)?;
         let n = sc.x.len();
@@ -158,8 +159,8 @@ impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
 fn run_dim<const D: usize>(name: &str, case: Case) -> Result<Profile> {
     let scene = build_scene::<D>(&case);
     let mut raw = crate::variants::visit::<f64, D, _>(name, Eval { scene: &scene })
-        .map_err(Error::Scheme)??;
-    raw.name = label(name);
+        .map_err(|e| Error::Scheme(e.to_string()))??;
+    raw.name = label(name)?;
     Ok(analyse(case, &scene, &raw))
 }
 
@@ -190,13 +191,16 @@ pub fn all_profiles(cfg: &Config) -> Result<Vec<Profile>> {
     Ok(out)
 }
 
-/// The label of a scheme in rows and outputs: `gsph1/exact/linear` → `gsph1-linear`,
-/// `cw03/exact` → `cw03`; the variants keep their names.
-pub fn label(name: &str) -> String {
-    crate::variants::short(name)
+/// The label of a scheme in rows and outputs: the canonical form of its spec (`gsph2/exact` →
+/// `gsph2/exact/linear/minmod`).
+pub fn label(name: &str) -> Result<String> {
+    Ok(name
+        .parse::<SchemeSpec>()
+        .map_err(|e| Error::Scheme(e.to_string()))?
+        .to_string())
 }
 
 /// The labels of [`SCHEMES`], in their order.
 pub fn labels() -> Vec<String> {
-    SCHEMES.iter().map(|s| label(s)).collect()
+    SCHEMES.iter().map(|s| s.to_string()).collect()
 }

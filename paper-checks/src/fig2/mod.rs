@@ -30,19 +30,19 @@
 //!
 //! # Schemes, and a measured kernel dependence
 //!
-//! `sph` (library default, grad-h terms, KDK), `sph-eq10` (the paper's Eq. 10), `cw03/exact`
+//! `sph` (library default, grad-h terms, KDK), `sph/eta=1.2/gradh=off` (the paper's Eq. 10), `cw03/exact`
 //! (library: standard SPH's M4 kernel and η = 1.2, literally "the same momentum equation of the
 //! standard SPH, but an RPS instead of the artificial viscosity"), `gsph1/exact/linear`,
-//! `gsph2/exact/linear`, and the diagnostic `cw03-gauss` (CW03 with the Gaussian kernel of the
+//! `gsph2/exact/linear`, and the diagnostic `cw03/exact/kernel=gaussian/eta=1.5` (CW03 with the Gaussian kernel of the
 //! I02 GSPH families at η = 1.5, see [`crate::variants`]), reported but not asserted.
 //!
 //! Both SPH forms and the library's `cw03/exact` damp and invert the interface (asserted: ratio
 //! below 0.2 before 3.2 t_sc), I02 GSPH keeps it (asserted: above 0.8 at 2.7 t_sc, above 0.65
 //! at 4 t_sc, never inverted, and above SPH's by 0.5 at 2.7 t_sc), the paper's Fig. 2. **Kernel dependence (measured):** with the
-//! Gaussian kernel at η = 1.5, CW03 does **not** damp: `cw03-gauss` has ratio ≈ 0.92 at
+//! Gaussian kernel at η = 1.5, CW03 does **not** damp: `cw03/exact/kernel=gaussian/eta=1.5` has ratio ≈ 0.92 at
 //! 2.7 t_sc and 0.85 at 4 t_sc at N = 2520 (0.96 and 0.92 at N = 10080), while the same
 //! momentum form with M4 at η = 1.2 reaches 0.13 at 2.7 t_sc. Standard SPH with the Gaussian at
-//! η = 1.5 (the variant `sph-gauss`, a diagnostic, not in [`SCHEMES`]) also damps much less
+//! η = 1.5 (the variant `sph/kernel=gaussian/eta=1.5`, a diagnostic, not in [`SCHEMES`]) also damps much less
 //! (0.865 at 2.7 t_sc). So the kernel (and η), not the Riemann solver, decides whether the
 //! SPH momentum form damps the interface; the static force of Fig. 1 is comparable for these
 //! schemes, so the difference is in how the force responds to the interface's curvature.
@@ -67,6 +67,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
+use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 pub mod analysis;
 pub mod output;
@@ -97,15 +98,16 @@ pub const NX_DEFAULT: usize = 40;
 /// The larger resolution of the ignored test.
 pub const NX_LARGE: usize = 80;
 
-/// The schemes of the figure: the library's specs, `sph-eq10` and the diagnostic `cw03-gauss`,
+/// The schemes of the figure: the library's specs, the paper's Eq. 10 ([`SPH_EQ10`]) and the
+/// diagnostic [`CW03_GAUSS`],
 /// the simplest GSPH with the Gaussian kernel of the GSPH families (see [`crate::variants`]).
 pub const SCHEMES: [&str; 6] = [
     "sph",
-    "sph-eq10",
+    SPH_EQ10,
     "cw03/exact",
-    "cw03-gauss",
+    CW03_GAUSS,
     "gsph1/exact/linear",
-    "gsph2/exact/linear",
+    "gsph2/exact/linear/minmod",
 ];
 
 /// Thresholds of the asserted rows: the paper's "damped completely in 4 t_sc" and "the

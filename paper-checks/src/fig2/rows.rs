@@ -3,6 +3,7 @@
 use super::scene::SchemeRun;
 use super::thresholds;
 use crate::report::{Cmp, Row};
+use crate::variants::{CW03_GAUSS, SPH_EQ10, SPH_GAUSS};
 
 /// The rows of Fig. 2 from the runs.
 pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
@@ -10,25 +11,25 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
     let mut out = Vec::new();
     let sphs: Vec<&SchemeRun> = runs
         .iter()
-        .filter(|r| r.label == "sph" || r.label == "sph-eq10")
+        .filter(|r| r.label == "sph" || r.label == SPH_EQ10)
         .collect();
     for r in runs {
         let d = &r.run;
         let name = r.label.as_str();
         let n_tag = format!("N={}", d.n);
         match name {
-            "sph" | "sph-eq10" | "cw03" | "cw03-gauss" | "sph-gauss" => {
+            "sph" | SPH_EQ10 | "cw03/exact" | CW03_GAUSS | SPH_GAUSS => {
                 // The Gaussian-kernel variants are diagnostics (kernel dependence, see the
                 // module docs): reported, not asserted.
-                let diagnostic = name.ends_with("-gauss");
+                let diagnostic = name == CW03_GAUSS || name == SPH_GAUSS;
                 out.push(Row::new(
                     "fig2",
                     name,
                     match name {
                         "sph" => "SPH (grad-h) damps the interface (ratio < 0.2 before 3.2 t_sc)",
-                        "sph-eq10" => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
-                        "cw03" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
-                        "cw03-gauss" => {
+                        SPH_EQ10 => "SPH (Eq. 10) damps the interface (ratio < 0.2 before 3.2)",
+                        "cw03/exact" => "simplest GSPH (SPH's M4 kernel, eta 1.2) damps it too",
+                        CW03_GAUSS => {
                             "diagnostic: simplest GSPH with the Gaussian kernel (eta 1.5)"
                         }
                         _ => "diagnostic: standard SPH with the Gaussian kernel (eta 1.5)",

@@ -128,7 +128,8 @@ struct Run<'a> {
 
 impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
     type Output = Result<(DampingRun, Vec<Snapshot>)>;
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S, eta: f64) -> Self::Output {
+    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) -> Self::Output {
+        let eta = scheme.eta();
         let sc = scene(&self.lay);
         let n = sc.x.len();
         let eos = IdealGas::new(T::c(GAMMA))?;
@@ -257,10 +258,9 @@ pub fn run_damping_full<T: Real>(
 }
 
 /// The damping test with a scheme built by the caller (any [`ForceScheme`], e.g. a variant
-/// with another kernel or viscosity); `eta` sets the initial h = η √(m/ρ).
+/// with another kernel or viscosity); its η sets the initial h = η √(m/ρ).
 pub fn run_scheme<T: Real, S: ForceScheme<T, 2>>(
     scheme: S,
-    eta: f64,
     nx: usize,
     t_end_over_tsc: f64,
     snap_times: &[f64],
@@ -272,7 +272,7 @@ pub fn run_scheme<T: Real, S: ForceScheme<T, 2>>(
         snaps: snap_times,
         eq,
     }
-    .visit(scheme, eta)
+    .visit(scheme)
 }
 
 /// The damping test in f64 (for speed–accuracy charts): ratio and kinetic energy over time.
@@ -304,9 +304,9 @@ pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun> {
             eq,
         },
     )
-    .map_err(Error::Scheme)??;
+    .map_err(|e| Error::Scheme(e.to_string()))??;
     Ok(SchemeRun {
-        label: crate::variants::short(name),
+        label: crate::fig1::scene::label(name)?,
         run,
         snapshots,
     })
