@@ -610,6 +610,10 @@ impl FromStr for SchemeSpec {
     type Err = SpecError;
     /// A name in the grammar of the [module documentation](self), e.g. `gsph2/hllc/cubic`,
     /// `sph/gradh=off`, `cw03/exact/kernel=gaussian/eta=1.5`.
+    #[allow(
+        clippy::explicit_counter_loop,
+        reason = "the counter advances on positional parts only, not on options"
+    )]
     fn from_str(s: &str) -> Result<Self, SpecError> {
         let mut parts = s.split('/');
         let family: Family = parts.next().unwrap_or("").parse()?;

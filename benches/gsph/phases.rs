@@ -514,8 +514,7 @@ fn bench_density_kernel<T: Real, K: Kernel<T>, M: Measurement>(
     id: String,
     kernel: K,
     scenes: &Scenes<T>,
-    kind: Kind,
-    k: usize,
+    (kind, k): (Kind, usize),
     h_mode: HMode,
     pool: &rayon::ThreadPool,
 ) {
@@ -548,8 +547,7 @@ fn bench_density<T: Real, M: Measurement>(
             format!("gaussian-eta1.5/{p}/t{t}"),
             Gaussian,
             scenes,
-            Kind::Gauss,
-            k,
+            (Kind::Gauss, k),
             Kind::Gauss.h_mode(),
             pool,
         );
@@ -558,8 +556,7 @@ fn bench_density<T: Real, M: Measurement>(
             format!("gaussian-fixed-h/{p}/t{t}"),
             Gaussian,
             scenes,
-            Kind::Gauss,
-            k,
+            (Kind::Gauss, k),
             HMode::Fixed { eta: 1.5 },
             pool,
         );
@@ -568,8 +565,7 @@ fn bench_density<T: Real, M: Measurement>(
             format!("m4-eta1.2/{p}/t{t}"),
             CubicSpline,
             scenes,
-            Kind::M4,
-            k,
+            (Kind::M4, k),
             Kind::M4.h_mode(),
             pool,
         );
@@ -737,12 +733,15 @@ fn solve_all<T: Real, S: RiemannSolver<T>>(solver: S, set: &[(State<T>, State<T>
     acc
 }
 
+/// The shear scene's first-order pair states and γ.
+type PairStates<T> = (Vec<(State<T>, State<T>)>, T);
+
 fn bench_riemann_shear<T: Real, M: Measurement>(
     c: &mut Criterion<M>,
     set: &Settings,
     scenes: &Scenes<T>,
 ) {
-    let states: OnceCell<(Vec<(State<T>, State<T>)>, T)> = OnceCell::new();
+    let states: OnceCell<PairStates<T>> = OnceCell::new();
     let get = || {
         states.get_or_init(|| {
             let p = scenes.get(Kind::Gauss, 0);

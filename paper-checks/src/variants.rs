@@ -9,7 +9,7 @@
 //!   exact Riemann solver) with the **Gaussian kernel of the I02 GSPH families** at η = 1.5. A
 //!   diagnostic of the kernel dependence: the library's `cw03` family uses standard SPH's M4
 //!   kernel and η (1.2 in 2-D, 2.0 in 1-D), as "the same momentum equation of the standard SPH,
-//!   but [with] an RPS instead of the artificial viscosity" (CIN10 §3.3) suggests.
+//!   but \[with\] an RPS instead of the artificial viscosity" (CIN10 §3.3) suggests.
 //! - [`SPH_GAUSS`] `sph/kernel=gaussian/eta=1.5`: standard SPH with the Gaussian kernel and
 //!   η = 1.5 (the GSPH kernel), the same diagnostic for standard SPH.
 

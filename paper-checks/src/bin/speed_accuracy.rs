@@ -4,7 +4,7 @@
 //! ([`paper_checks::fig2::run_damping`]; error |1 − A(4 t_sc)/A(0)|, the interface amplitude
 //! lost by 4 sound-crossing times), with the Pareto front of all runs of each test.
 //!
-//! cargo run --release -p paper-checks --bin speed-accuracy [-- --out <dir> --quick]
+//! `cargo run --release -p paper-checks --bin speed-accuracy [-- --out DIR --quick]`
 //!
 //! Writes `<dir>/speed_accuracy.png` and `<dir>/speed_accuracy.csv` (one row per run, failed
 //! runs included with their error message) and prints a summary. Every run is timed with the
@@ -424,7 +424,10 @@ fn variant_series(rows: &[Row], test: Test, chosen: &[Variant], by_n: bool) -> V
 
 /// Log ranges with head room above the data, so that the legend (placed in the emptiest
 /// corner) sits above the points rather than on them.
-fn ranges(series: &[Series], log_y: bool) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+/// An axis range, if the data give one.
+type Range = Option<(f64, f64)>;
+
+fn ranges(series: &[Series], log_y: bool) -> (Range, Range) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, 0.0f64, f64::MAX, f64::MIN);
     for &(x, y) in series.iter().flat_map(|s| s.points.iter()) {
         if x > 0.0 && x.is_finite() && y.is_finite() && (!log_y || y > 0.0) {
