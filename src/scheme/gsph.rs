@@ -71,10 +71,9 @@ pub struct Gsph<K, I, S, L = Minmod> {
 impl<K, I, S> Gsph<K, I, S, Minmod> {
     /// I02 GSPH: force kernel at √2 h, minmod limiter, adaptive h with η, Courant number 0.3.
     ///
-    /// The default limiter is minmod because it gave the lowest Sod L1(ρ) of the limiters
-    /// offered (1-D, N = 450 / 900, linear interpolant, exact solver: minmod 3.46e-3 / 1.77e-3,
-    /// van Leer 3.89e-3 / 2.08e-3, MC 4.69e-3 / 2.47e-3); choose another with
-    /// [`Gsph::with_limiter`].
+    /// The default limiter is minmod, which gives the lowest Sod L1(ρ) of the limiters offered
+    /// (minmod < van Leer < MC, test `sod::minmod_gives_the_lowest_sod_error_of_the_limiters`);
+    /// choose another with [`Gsph::with_limiter`].
     pub fn i02(kernel: K, interpolant: I, solver: S, order: Order, eta: f64) -> Self {
         Self {
             kernel,

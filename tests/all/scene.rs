@@ -50,9 +50,11 @@ fn toro_tubes_have_the_published_star_states() {
 /// particles. The open ends let the gas expand into vacuum, a disturbance that enters the gas at
 /// its sound speed 0.748 while the gas leaves at 2: at t = 0.15 it lies at |x| ≥ 0.5 + 0.15 (2 −
 /// 0.748) = 0.69, so the errors are taken over |x| ≤ 0.6 (the fans span |x| ≤ 0.41). Measured
-/// L1(ρ): 2.31e-2 / 1.02e-2 / 5.42e-3 / 2.98e-3; the thresholds are those plus 30 %. The kinks
-/// at the fan edges and the smoothing of the star region limit L1 to first order (ratio 1/2 per
-/// doubling); required: L1(800)/L1(200) ≤ 0.35, an observed order of at least 0.75.
+/// L1(ρ): 2.31e-2 / 1.02e-2 / 5.42e-3 / 2.98e-3. The solution is continuous; the kinks at the
+/// fan edges and the smoothing of the star region limit L1 to first order (ratio 1/2 per
+/// doubling). Required: every doubling at an observed order of at least 0.75 (first order less
+/// the pre-asymptotic spread of the local orders, 1.18 / 0.91 / 0.86), and L1(800)/L1(200) ≤
+/// 0.35.
 #[test]
 fn toro_123_problem_converges_to_its_exact_solution() {
     let tube = ShockTube::toro(2)
@@ -60,11 +62,11 @@ fn toro_123_problem_converges_to_its_exact_solution() {
         .with_ends(Boundary::Open)
         .unwrap();
     let t_end = 0.15;
-    let thresholds = [(100, 3.0e-2), (200, 1.33e-2), (400, 7.1e-3), (800, 3.9e-3)];
+    let sizes = [100, 200, 400, 800];
     let l1: Vec<f64> = std::thread::scope(|s| {
-        let handles: Vec<_> = thresholds
+        let handles: Vec<_> = sizes
             .iter()
-            .map(|&(n, _)| {
+            .map(|&n| {
                 s.spawn(move || {
                     let scheme = Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
                     let scene = tube
@@ -79,8 +81,14 @@ fn toro_123_problem_converges_to_its_exact_solution() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    for (&(n, limit), e) in thresholds.iter().zip(&l1) {
-        assert!(*e < limit, "N = {n}: L1(rho) {e:e} above {limit:e}");
+    for k in 0..3 {
+        let order = (l1[k] / l1[k + 1]).log2();
+        assert!(
+            order >= 0.75,
+            "N = {} to {}: order {order:.2} (L1 {l1:?})",
+            sizes[k],
+            sizes[k + 1]
+        );
     }
     assert!(l1[3] / l1[1] <= 0.35, "L1(rho) {l1:?} does not converge");
 }

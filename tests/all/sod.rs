@@ -1,12 +1,19 @@
 //! The 1-D Sod tube at t = 0.2 for every scheme at three resolutions (300, 600, 1200 particles
-//! in all, 8/9 of them on the left): L1(ρ) thresholds, the observed convergence order, and the
-//! ranking the method promises (second-order GSPH beats first-order GSPH and standard SPH).
+//! in all, 8/9 of them on the left): the observed convergence order of L1(ρ), its consistency
+//! across the resolutions, and the ranking the method promises (second-order GSPH beats
+//! first-order GSPH and standard SPH).
 //!
 //! Measured (f64; L1(ρ) at N = 300 / 600 / 1200):
 //! sph (M4, η = 2) 6.27e-3 / 3.15e-3 / 1.55e-3; cw03 (M4, η = 2) 7.93e-3 / 4.79e-3 / 2.85e-3;
 //! gsph1 1.04e-2 / 6.42e-3 / 3.83e-3; gsph2 (linear) 5.06e-3 / 2.61e-3 / 1.32e-3;
-//! gsph2 (cubic) 4.28e-3 / 2.06e-3 / 1.03e-3. Shocks and the contact limit L1 to first order;
-//! the thresholds below are those values plus 30 %.
+//! gsph2 (cubic) 4.28e-3 / 2.06e-3 / 1.03e-3.
+//!
+//! The shock and the contact limit L1 to first order, so the error of a scheme without
+//! dissipation at the contact (standard SPH) or with second-order states (gsph2) falls as N⁻¹;
+//! first-order Godunov SPH (cw03, gsph1) spreads the contact by its Riemann-solver dissipation
+//! and converges more slowly. Tolerances: in the asymptotic regime the two local orders
+//! (300 → 600, 600 → 1200) agree, to [`ORDER_SPREAD`]; the first-order-rate schemes must reach
+//! order 1 less that spread; every scheme at least 0.6.
 
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{SchemeSpec, SchemeVisitor};
@@ -40,19 +47,22 @@ fn l1(spec: &str, n: usize) -> f64 {
     spec.visit::<f64, 1, _>(Sod(n)).0
 }
 
-/// (scheme, L1 threshold at 300, 600, 1200)
-const CASES: [(&str, [f64; 3]); 5] = [
-    ("sph", [8.2e-3, 4.1e-3, 2.0e-3]),
-    ("cw03/exact", [1.03e-2, 6.2e-3, 3.7e-3]),
-    ("gsph1/exact/linear", [1.35e-2, 8.4e-3, 5.0e-3]),
-    ("gsph2/exact/linear/minmod", [6.6e-3, 3.4e-3, 1.7e-3]),
-    ("gsph2/exact/cubic/minmod", [5.6e-3, 2.7e-3, 1.35e-3]),
+/// Largest difference between the local orders of a scheme over the two resolution steps.
+const ORDER_SPREAD: f64 = 0.15;
+
+/// (scheme, smallest local order): 1 − [`ORDER_SPREAD`] for the first-order-rate schemes.
+const CASES: [(&str, f64); 5] = [
+    ("sph", 1.0 - ORDER_SPREAD),
+    ("cw03/exact", 0.6),
+    ("gsph1/exact/linear", 0.6),
+    ("gsph2/exact/linear/minmod", 1.0 - ORDER_SPREAD),
+    ("gsph2/exact/cubic/minmod", 1.0 - ORDER_SPREAD),
 ];
 
 const N: [usize; 3] = [300, 600, 1200];
 
 #[test]
-fn sod_l1_thresholds_and_convergence() {
+fn sod_l1_convergence_and_ranking() {
     let results: Vec<(&str, [f64; 3])> = std::thread::scope(|s| {
         let handles: Vec<_> = CASES
             .iter()
@@ -60,25 +70,20 @@ fn sod_l1_thresholds_and_convergence() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    for ((name, errs), (_, limits)) in results.iter().zip(CASES.iter()) {
-        for k in 0..3 {
+    for ((name, errs), (_, min_order)) in results.iter().zip(CASES.iter()) {
+        let orders = [(errs[0] / errs[1]).log2(), (errs[1] / errs[2]).log2()];
+        for (k, order) in orders.iter().enumerate() {
             assert!(
-                errs[k] < limits[k],
-                "{name}: L1(rho) = {:.3e} at N = {} (limit {:.2e})",
-                errs[k],
-                N[k],
-                limits[k]
-            );
-        }
-        for k in 0..2 {
-            let order = (errs[k] / errs[k + 1]).log2();
-            assert!(
-                order >= 0.6,
-                "{name}: convergence order {order:.2} from N = {} to {}",
+                *order >= *min_order,
+                "{name}: convergence order {order:.2} from N = {} to {} (at least {min_order})",
                 N[k],
                 N[k + 1]
             );
         }
+        assert!(
+            (orders[0] - orders[1]).abs() <= ORDER_SPREAD,
+            "{name}: local orders {orders:?} not in the asymptotic regime (L1 {errs:?})"
+        );
     }
     let get = |name: &str| results.iter().find(|r| r.0 == name).unwrap().1;
     let (g2, g1, sph) = (
@@ -147,5 +152,22 @@ fn second_order_variants_beat_first_order() {
     ];
     for (name, l1) in results {
         assert!(l1 < 9e-3, "{name}: L1(rho) = {l1:.3e}");
+    }
+}
+
+/// The default limiter of `Gsph::i02` is minmod because it gives the lowest Sod L1(ρ) of the
+/// limiters offered (linear interpolant, exact solver): minmod < van Leer < MC, at two
+/// resolutions (N = 450 and 900) so that the ordering is not an accident of one lattice.
+#[test]
+fn minmod_gives_the_lowest_sod_error_of_the_limiters() {
+    let at = |n: usize| {
+        ["minmod", "vanleer", "mc"].map(|lim| l1(&format!("gsph2/exact/linear/{lim}"), n))
+    };
+    for n in [450, 900] {
+        let [minmod, vanleer, mc] = at(n);
+        assert!(
+            minmod < vanleer && vanleer < mc,
+            "N = {n}: minmod {minmod:.3e}, van Leer {vanleer:.3e}, MC {mc:.3e}"
+        );
     }
 }

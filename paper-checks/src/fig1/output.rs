@@ -3,10 +3,11 @@
 
 use std::path::Path;
 
+use super::SCHEMES;
 use super::analysis::{Profile, ProfileRow};
 use crate::error::{Error, Result};
 use crate::plot::{Cell, Figure, Panel, Series, Style};
-use crate::variants::{CW03_GAUSS, SPH_EQ10};
+use crate::variants::SPH_EQ10;
 
 /// Writes `fig1_<case>.csv` (every scheme's profile at the finest resolution) and `fig1.png`.
 pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>> {
@@ -48,17 +49,10 @@ pub fn write_outputs(profiles: &[Profile], dir: &Path) -> Result<Vec<String>> {
 
         let window = |r: &&ProfileRow| r.s.abs() <= 6.0;
         // gsph2 equals gsph1 in this static state (P* = P0 for any reconstruction of ρ);
-        const PLOTTED: [&str; 6] = [
-            SPH_EQ10,
-            "sph",
-            "cw03/exact",
-            CW03_GAUSS,
-            "gsph1/exact/linear",
-            "gsph1/exact/cubic",
-        ];
+        let plotted = &SCHEMES[..6];
         let accel: Vec<Series> = set
             .iter()
-            .filter(|p| PLOTTED.contains(&p.scheme.as_str()))
+            .filter(|p| plotted.contains(&p.scheme.as_str()))
             .enumerate()
             .map(|(k, p)| Series {
                 label: p.scheme.clone(),

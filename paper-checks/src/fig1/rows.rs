@@ -4,7 +4,7 @@
 use super::analysis::Profile;
 use super::scene::labels;
 use super::{
-    CUBIC_2D_MAX_RATIO, FAR_BOUND, FAR_H, NET_FORCE_BOUND, RESOLUTION_TOL, SPH_PEAK_RANGE,
+    CUBIC_2D_MAX_RATIO, FAR_BOUND, FAR_H, NET_FORCE_BOUND, RESOLUTION_TOL, SCHEMES, SPH_PEAK_RANGE,
 };
 use crate::report::{Cmp, Row};
 use crate::variants::{CW03_GAUSS, SPH_EQ10};
@@ -112,15 +112,7 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
                 ));
             }
         }
-        for other in [
-            "sph",
-            "cw03/exact",
-            CW03_GAUSS,
-            "gsph1/exact/linear",
-            "gsph1/exact/cubic",
-            "gsph2/exact/linear/minmod",
-            "gsph2/exact/cubic/minmod",
-        ] {
+        for other in SCHEMES.into_iter().filter(|&s| s != SPH_EQ10) {
             let Some(g) = finest(&of(other)) else {
                 continue;
             };

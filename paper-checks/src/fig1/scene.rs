@@ -204,3 +204,17 @@ pub fn label(name: &str) -> Result<String> {
 pub fn labels() -> Vec<String> {
     SCHEMES.iter().map(|s| s.to_string()).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rows and outputs match profiles by name: every scheme of both figures must be written in
+    /// its canonical form, the name its spec prints.
+    #[test]
+    fn figure_schemes_are_canonical_spec_names() {
+        for s in SCHEMES.iter().chain(crate::fig2::SCHEMES.iter()) {
+            assert_eq!(label(s).unwrap(), *s);
+        }
+    }
+}
