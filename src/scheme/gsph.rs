@@ -58,7 +58,7 @@ pub struct Gsph<K, I, S, L = Minmod> {
     pub solver: S,
     pub limiter: L,
     pub order: Order,
-    /// Force-kernel scale σ: √2 (I02, default) or 1 (CW03; also PySPH's current choice).
+    /// Force-kernel scale σ: √2 (I02, default) or 1 (CW03).
     pub kernel_scale: f64,
     pub h_mode: HMode,
     /// Courant number on h / v_sig.
