@@ -29,16 +29,11 @@ fn mixed_set() -> Vec<(State<f64>, State<f64>)> {
         );
         set.push((l, r));
     }
-    set.extend([
-        (st(1.0, 0.0, 1.0), st(0.125, 0.0, 0.1)),
-        (st(1.0, -2.0, 0.4), st(1.0, 2.0, 0.4)),
-        (st(1.0, 0.0, 1000.0), st(1.0, 0.0, 0.01)),
-        (st(1.0, 0.0, 0.01), st(1.0, 0.0, 100.0)),
-        (
-            st(5.99924, 19.5975, 460.894),
-            st(5.99242, -6.19633, 46.0950),
-        ),
-    ]);
+    // Toro's tests 1-5, as the library's shock-tube scenes state them.
+    set.extend((1..=5).map(|k| {
+        let tube = gsph::scene::ShockTube::toro(k).expect("Toro tests 1-5");
+        (tube.left(), tube.right())
+    }));
     while set.len() < 56 {
         let l = st(
             10f64.powf(4.0 * rnd() - 2.0),
