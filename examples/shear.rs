@@ -19,9 +19,9 @@ mod cli;
 
 use std::time::Instant;
 
-use gsph::select::{SchemeSpec, SchemeVisitor};
+use gsph::select::SchemeSpec;
 use gsph::timing::task_times;
-use gsph::{ForceScheme, Real, RunConfig, Simulation};
+use gsph::{Real, RunConfig};
 
 const HELP: &str = "\
 Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step
@@ -55,48 +55,39 @@ struct Report {
     cpu: Option<(f64, f64)>,
 }
 
-struct Run<'a>(&'a Opts);
-
-impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
-    type Output = Result<Report, String>;
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) -> Self::Output {
-        let o = self.0;
-        let gsph::Scene {
-            domain,
-            eos,
-            particles,
-        } = gsph::scene::shear_layer::<T>(o.nx, scheme.eta()).map_err(|e| e.to_string())?;
-        let name = scheme.name();
-        let n = particles.len();
-        let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())
-            .map_err(|e| e.to_string())?;
-        let t0 = Instant::now();
+/// The timed run of `spec` in precision `T`.
+fn run<T: Real>(spec: &SchemeSpec, o: &Opts) -> Result<Report, String> {
+    let scene = gsph::scene::shear_layer::<T>(o.nx, spec.eta(2)).map_err(|e| e.to_string())?;
+    let n = scene.particles.len();
+    let mut sim = spec
+        .simulation(scene, RunConfig::default())
+        .map_err(|e| e.to_string())?;
+    let t0 = Instant::now();
+    sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
+    let warmup = t0.elapsed().as_secs_f64();
+    sim.reset_timings();
+    let before = task_times();
+    let start = Instant::now();
+    for _ in 0..o.steps {
         sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
-        let warmup = t0.elapsed().as_secs_f64();
-        sim.reset_timings();
-        let before = task_times();
-        let start = Instant::now();
-        for _ in 0..o.steps {
-            sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
-        }
-        let wall = start.elapsed().as_secs_f64();
-        let cpu = match (before, task_times()) {
-            (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
-            _ => None,
-        };
-        Ok(Report {
-            name,
-            n,
-            steps: o.steps,
-            wall,
-            warmup,
-            t_end: sim.time(),
-            neighbours: sim.neighbour_counts(),
-            threads: rayon::current_num_threads(),
-            timings: sim.timings(),
-            cpu,
-        })
     }
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = match (before, task_times()) {
+        (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+        _ => None,
+    };
+    Ok(Report {
+        name: sim.scheme_name(),
+        n,
+        steps: o.steps,
+        wall,
+        warmup,
+        t_end: sim.time(),
+        neighbours: sim.neighbour_counts(),
+        threads: rayon::current_num_threads(),
+        timings: sim.timings(),
+        cpu,
+    })
 }
 
 fn main() {
@@ -137,8 +128,8 @@ fn real_main() -> Result<(), String> {
     let threads: usize = args.get("threads", 0)?;
     let opts = Opts { nx, steps };
     let report = cli::with_threads(threads, || match precision.as_str() {
-        "f64" => spec.visit::<f64, 2, _>(Run(&opts)),
-        "f32" => spec.visit::<f32, 2, _>(Run(&opts)),
+        "f64" => run::<f64>(&spec, &opts),
+        "f32" => run::<f32>(&spec, &opts),
         p => Err(format!("--precision {p}: expected f32 or f64")),
     })??;
     let pps = report.n as f64 * report.steps as f64 / report.wall;

@@ -10,8 +10,8 @@ use std::io::Write;
 use std::time::Instant;
 
 use gsph::scene::{ShockTube, l1_errors};
-use gsph::select::{SchemeSpec, SchemeVisitor};
-use gsph::{ForceScheme, Real, RunConfig};
+use gsph::select::SchemeSpec;
+use gsph::{Real, RunConfig};
 
 const HELP: &str = "\
 Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, gamma = 1.4)
@@ -42,40 +42,34 @@ struct Report {
     neighbours: (f64, f64),
 }
 
-struct Run<'a>(&'a Opts);
-
-impl<T: Real, const D: usize> SchemeVisitor<T, D> for Run<'_> {
-    type Output = Result<Report, String>;
-    fn visit<S: ForceScheme<T, D>>(self, scheme: S) -> Self::Output {
-        let o = self.0;
-        let sod = ShockTube::sod();
-        let tube = sod
-            .scene::<T, D>(o.n, scheme.eta())
-            .map_err(|e| e.to_string())?;
-        let name = scheme.name();
-        let n = tube.particles.len();
-        let mut sim = tube
-            .simulation(scheme, RunConfig::default())
-            .map_err(|e| e.to_string())?;
-        let start = Instant::now();
-        let steps = sim
-            .run_until(o.t_end, |_| true)
-            .map_err(|e| e.to_string())?;
-        let wall = start.elapsed().as_secs_f64();
-        let l1 = l1_errors(sod.exact(), sim.particles(), o.t_end);
-        if let Some(path) = &o.csv {
-            write_csv(path, sim.particles(), sod.exact(), o.t_end)
-                .map_err(|e| format!("{path}: {e}"))?;
-        }
-        Ok(Report {
-            name,
-            n,
-            steps,
-            l1,
-            wall,
-            neighbours: sim.neighbour_counts(),
-        })
+/// The run of `spec` in precision `T` and `D` dimensions.
+fn run<T: Real, const D: usize>(spec: &SchemeSpec, o: &Opts) -> Result<Report, String> {
+    let sod = ShockTube::sod();
+    let tube = sod
+        .scene::<T, D>(o.n, spec.eta(D))
+        .map_err(|e| e.to_string())?;
+    let n = tube.particles.len();
+    let mut sim = spec
+        .simulation(tube, RunConfig::default())
+        .map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let steps = sim
+        .run_until(o.t_end, &mut |_| true)
+        .map_err(|e| e.to_string())?;
+    let wall = start.elapsed().as_secs_f64();
+    let l1 = l1_errors(sod.exact(), sim.particles(), o.t_end);
+    if let Some(path) = &o.csv {
+        write_csv(path, sim.particles(), sod.exact(), o.t_end)
+            .map_err(|e| format!("{path}: {e}"))?;
     }
+    Ok(Report {
+        name: sim.scheme_name(),
+        n,
+        steps,
+        l1,
+        wall,
+        neighbours: sim.neighbour_counts(),
+    })
 }
 
 fn write_csv<T: Real, const D: usize>(
@@ -135,10 +129,10 @@ fn real_main() -> Result<(), String> {
         csv: args.opt("csv").map(String::from),
     };
     let report = cli::with_threads(threads, || match (dim, precision.as_str()) {
-        (1, "f64") => spec.visit::<f64, 1, _>(Run(&opts)),
-        (1, "f32") => spec.visit::<f32, 1, _>(Run(&opts)),
-        (2, "f64") => spec.visit::<f64, 2, _>(Run(&opts)),
-        (2, "f32") => spec.visit::<f32, 2, _>(Run(&opts)),
+        (1, "f64") => run::<f64, 1>(&spec, &opts),
+        (1, "f32") => run::<f32, 1>(&spec, &opts),
+        (2, "f64") => run::<f64, 2>(&spec, &opts),
+        (2, "f32") => run::<f32, 2>(&spec, &opts),
         (1 | 2, p) => Err(format!("--precision {p}: expected f32 or f64")),
         (d, _) => Err(format!("--dim {d}: expected 1 or 2")),
     })??;

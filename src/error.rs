@@ -124,6 +124,9 @@ pub enum Error {
     /// a shock tube for [`crate::riemann::ExactSolution::new`], has no solution: non-physical
     /// input or no convergence.
     RiemannProblem { failure: RiemannFailure },
+    /// A run-time built scheme asked for in a precision or dimension the library does not
+    /// compile specs for ([`crate::select::SchemeSpec::simulation`]: `f32`, `f64` in 1-3 D).
+    UnsupportedInstance { precision: &'static str, dim: usize },
 }
 
 impl From<RiemannFailure> for Error {
@@ -280,6 +283,11 @@ impl fmt::Display for Error {
                 when_str(when)
             ),
             Error::RiemannProblem { failure } => write!(f, "Riemann problem: {failure}"),
+            Error::UnsupportedInstance { precision, dim } => write!(
+                f,
+                "no scheme built from a spec for {precision} in {dim} dimensions (f32 or f64, \
+                 1 to 3 dimensions; other types build their scheme with SchemeSpec::visit)"
+            ),
         }
     }
 }

@@ -595,3 +595,109 @@ fn admit<T: Real, const D: usize>(
 fn finite<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {
     v.iter().all(|c| c.to_f64().is_finite())
 }
+
+/// A [`Simulation`] with its scheme type erased: what a driver reads and does between steps.
+///
+/// [`SchemeSpec::simulation`](crate::select::SchemeSpec::simulation) builds one from a spec
+/// named at run time. Each call goes through a vtable once per step or query; the loops inside a
+/// step are those of the concrete [`Simulation`], statically dispatched. A caller that runs many
+/// specs through this trait compiles the library's schemes once per (T, D), where a
+/// [`SchemeVisitor`](crate::select::SchemeVisitor) compiles them once per visitor.
+pub trait DynSimulation<T: Real, const D: usize>: Send {
+    /// [`Simulation::advance`].
+    fn advance(&mut self, t_end: f64) -> Result<StepInfo>;
+    /// [`Simulation::run_until`], with the callback given the simulation as a trait object.
+    fn run_until(
+        &mut self,
+        t_end: f64,
+        on_step: &mut dyn FnMut(&dyn DynSimulation<T, D>) -> bool,
+    ) -> Result<u64>;
+    /// [`Simulation::evaluate`].
+    fn evaluate(&mut self) -> Result<()>;
+    /// [`Simulation::refresh`].
+    fn refresh(&mut self) -> Result<()>;
+    /// [`Simulation::particles`].
+    fn particles(&self) -> &Particles<T, D>;
+    /// [`Simulation::particles_mut`].
+    fn particles_mut(&mut self) -> &mut Particles<T, D>;
+    /// [`Simulation::derivatives`].
+    fn derivatives(&self) -> &Derivatives<T, D>;
+    /// [`Simulation::time`].
+    fn time(&self) -> f64;
+    /// [`Simulation::step`].
+    fn step(&self) -> u64;
+    /// [`Simulation::domain`].
+    fn domain(&self) -> &Domain<T, D>;
+    /// [`Simulation::eos`].
+    fn eos(&self) -> &IdealGas<T>;
+    /// [`Simulation::config`].
+    fn config(&self) -> &RunConfig;
+    /// [`Simulation::timings`].
+    fn timings(&self) -> Timings;
+    /// [`Simulation::reset_timings`].
+    fn reset_timings(&mut self);
+    /// [`Simulation::neighbour_counts`].
+    fn neighbour_counts(&self) -> (f64, f64);
+    /// [`ForceScheme::name`] of the scheme.
+    fn scheme_name(&self) -> String;
+    /// [`ForceScheme::eta`] of the scheme.
+    fn eta(&self) -> f64;
+}
+
+impl<T: Real, const D: usize, S: ForceScheme<T, D>> DynSimulation<T, D> for Simulation<T, D, S> {
+    fn advance(&mut self, t_end: f64) -> Result<StepInfo> {
+        Simulation::advance(self, t_end)
+    }
+    fn run_until(
+        &mut self,
+        t_end: f64,
+        on_step: &mut dyn FnMut(&dyn DynSimulation<T, D>) -> bool,
+    ) -> Result<u64> {
+        Simulation::run_until(self, t_end, |s| on_step(s))
+    }
+    fn evaluate(&mut self) -> Result<()> {
+        Simulation::evaluate(self)
+    }
+    fn refresh(&mut self) -> Result<()> {
+        Simulation::refresh(self)
+    }
+    fn particles(&self) -> &Particles<T, D> {
+        Simulation::particles(self)
+    }
+    fn particles_mut(&mut self) -> &mut Particles<T, D> {
+        Simulation::particles_mut(self)
+    }
+    fn derivatives(&self) -> &Derivatives<T, D> {
+        Simulation::derivatives(self)
+    }
+    fn time(&self) -> f64 {
+        Simulation::time(self)
+    }
+    fn step(&self) -> u64 {
+        Simulation::step(self)
+    }
+    fn domain(&self) -> &Domain<T, D> {
+        Simulation::domain(self)
+    }
+    fn eos(&self) -> &IdealGas<T> {
+        Simulation::eos(self)
+    }
+    fn config(&self) -> &RunConfig {
+        Simulation::config(self)
+    }
+    fn timings(&self) -> Timings {
+        Simulation::timings(self)
+    }
+    fn reset_timings(&mut self) {
+        Simulation::reset_timings(self)
+    }
+    fn neighbour_counts(&self) -> (f64, f64) {
+        Simulation::neighbour_counts(self)
+    }
+    fn scheme_name(&self) -> String {
+        self.scheme.name()
+    }
+    fn eta(&self) -> f64 {
+        self.scheme.eta()
+    }
+}

@@ -63,13 +63,17 @@
 //! assert!("sph/hllc".parse::<SchemeSpec>().is_err());
 //! ```
 
+use std::any::Any;
 use std::fmt;
 use std::str::FromStr;
 
 use crate::interpolant::{Cubic, DensityInterpolant, Linear, Point};
 use crate::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
+use crate::error::Error;
+use crate::integrate::{DynSimulation, RunConfig, Simulation};
 use crate::real::Real;
+use crate::scene::Scene;
 use crate::riemann::{Acoustic, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 
@@ -204,10 +208,11 @@ impl Default for SchemeSpec {
 }
 
 /// What to do with the chosen scheme: called once with the concrete type. The scheme knows its
-/// η ([`ForceScheme::eta`]).
+/// η ([`ForceScheme::eta`]). Every scheme built here owns its parts (`'static`), so it can be
+/// boxed.
 pub trait SchemeVisitor<T: Real, const D: usize> {
     type Output;
-    fn visit<S: ForceScheme<T, D>>(self, scheme: S) -> Self::Output;
+    fn visit<S: ForceScheme<T, D> + 'static>(self, scheme: S) -> Self::Output;
 }
 
 /// A scheme name that does not parse, or a spec that names no scheme.
@@ -944,6 +949,102 @@ impl SchemeSpec {
                 }
             }
         }
+    }
+}
+
+impl SchemeSpec {
+    /// The scheme of this spec in `D` dimensions running `scene` with `config`, behind
+    /// [`DynSimulation`]: built with [`SchemeSpec::visit`] and [`Simulation::new`] (which
+    /// validates the scheme, the run parameters and the particles). Build the scene with
+    /// h = [`SchemeSpec::eta`]`(D)` (m/ρ)^{1/D}, the η the scheme reports.
+    ///
+    /// Every scheme a spec names is compiled once, in this crate, for `f32` and `f64` in 1, 2
+    /// and 3 dimensions; other precisions or dimensions are an [`Error::UnsupportedInstance`]
+    /// (build their scheme with [`SchemeSpec::visit`]). The steps run the concrete
+    /// [`Simulation`] with its loops statically dispatched; only the calls between steps go
+    /// through the vtable.
+    pub fn simulation<T: Real, const D: usize>(
+        &self,
+        scene: Scene<T, D>,
+        config: RunConfig,
+    ) -> crate::Result<Box<dyn DynSimulation<T, D>>> {
+        let unsupported = || Error::UnsupportedInstance {
+            precision: std::any::type_name::<T>(),
+            dim: D,
+        };
+        let mut scene: Box<dyn Any> = Box::new(scene);
+        macro_rules! compiled {
+            ($($t:ty, $d:literal => $build:ident;)+) => {$(
+                scene = match scene.downcast::<Scene<$t, $d>>() {
+                    Ok(sc) => {
+                        // T = $t and D = $d here: the box holds a Box<dyn DynSimulation<T, D>>.
+                        let sim: Box<dyn Any> = Box::new($build(self, *sc, config)?);
+                        return sim
+                            .downcast::<Box<dyn DynSimulation<T, D>>>()
+                            .map(|sim| *sim)
+                            .map_err(|_| unsupported());
+                    }
+                    Err(other) => other,
+                };
+            )+};
+        }
+        compiled! {
+            f64, 1 => build_f64_1;
+            f64, 2 => build_f64_2;
+            f64, 3 => build_f64_3;
+            f32, 1 => build_f32_1;
+            f32, 2 => build_f32_2;
+            f32, 3 => build_f32_3;
+        }
+        drop(scene);
+        Err(unsupported())
+    }
+}
+
+macro_rules! build_fn {
+    ($($name:ident: $t:ty, $d:literal;)+) => {$(
+        /// [`SchemeSpec::simulation`] for one precision and dimension (not generic: compiled
+        /// here once).
+        fn $name(
+            spec: &SchemeSpec,
+            scene: Scene<$t, $d>,
+            config: RunConfig,
+        ) -> crate::Result<Box<dyn DynSimulation<$t, $d>>> {
+            spec.visit(Build { scene, config })
+        }
+    )+};
+}
+
+build_fn! {
+    build_f64_1: f64, 1;
+    build_f64_2: f64, 2;
+    build_f64_3: f64, 3;
+    build_f32_1: f32, 1;
+    build_f32_2: f32, 2;
+    build_f32_3: f32, 3;
+}
+
+/// The visitor behind [`SchemeSpec::simulation`].
+struct Build<T: Real, const D: usize> {
+    scene: Scene<T, D>,
+    config: RunConfig,
+}
+
+impl<T: Real, const D: usize> SchemeVisitor<T, D> for Build<T, D> {
+    type Output = crate::Result<Box<dyn DynSimulation<T, D>>>;
+    fn visit<S: ForceScheme<T, D> + 'static>(self, scheme: S) -> Self::Output {
+        let Scene {
+            domain,
+            eos,
+            particles,
+        } = self.scene;
+        Ok(Box::new(Simulation::new(
+            scheme,
+            domain,
+            eos,
+            particles,
+            self.config,
+        )?))
     }
 }
 

@@ -13,8 +13,9 @@
 //! - [`SPH_GAUSS`] `sph/kernel=gaussian/eta=1.5`: standard SPH with the Gaussian kernel and
 //!   η = 1.5 (the GSPH kernel), the same diagnostic for standard SPH.
 
-use gsph::Real;
-use gsph::select::{SchemeSpec, SchemeVisitor, SpecError};
+use gsph::select::{SchemeSpec, SpecError};
+
+use crate::error::{Error, Result};
 
 /// Standard SPH in the form of the paper's Eq. 10 (no grad-h terms), M4, η = 1.2.
 pub const SPH_EQ10: &str = "sph/eta=1.2/gradh=off";
@@ -23,13 +24,9 @@ pub const CW03_GAUSS: &str = "cw03/exact/kernel=gaussian/eta=1.5";
 /// Standard SPH with the Gaussian kernel, η = 1.5.
 pub const SPH_GAUSS: &str = "sph/kernel=gaussian/eta=1.5";
 
-/// Builds the scheme a [`SchemeSpec`] name describes and hands it to `visitor`.
-pub fn visit<T: Real, const D: usize, V: SchemeVisitor<T, D>>(
-    name: &str,
-    visitor: V,
-) -> Result<V::Output, SpecError> {
-    let spec: SchemeSpec = name.parse()?;
-    Ok(spec.visit::<T, D, _>(visitor))
+/// The spec of a scheme name (an [`Error::Scheme`] naming the fault if it does not parse).
+pub fn parse(name: &str) -> Result<SchemeSpec> {
+    name.parse().map_err(|e: SpecError| Error::Scheme(format!("'{name}': {e}")))
 }
 
 #[cfg(test)]

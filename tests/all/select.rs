@@ -417,7 +417,7 @@ fn built_schemes_are_named_by_their_spec() {
 /// The defaults of each family are exactly the constructors: same type, name and η.
 #[test]
 fn family_defaults_are_the_constructors() {
-    fn seen<S: ForceScheme<f64, 1>>(s: S) -> (String, f64, &'static str) {
+    fn seen<S: ForceScheme<f64, 1> + 'static>(s: S) -> (String, f64, &'static str) {
         <Seen as SchemeVisitor<f64, 1>>::visit(Seen, s)
     }
     let spec = |s: &str| s.parse::<SchemeSpec>().unwrap().visit::<f64, 1, _>(Seen);
@@ -499,4 +499,65 @@ fn schemes_no_spec_builds_have_names_that_do_not_parse() {
         ForceScheme::<f64, 2>::name(&cw03),
         "cw03/hllc/kernel=wendland-c4"
     );
+}
+
+/// A spec's boxed simulation steps exactly as the concrete `Simulation` of the scheme it names:
+/// same bits after 20 steps of a 1-D Sod tube (f64 and f32), for a scheme of each family.
+#[test]
+fn boxed_simulation_steps_as_the_concrete_one() {
+    use gsph::scene::ShockTube;
+    use gsph::{Real, RunConfig};
+    fn compare<T: Real, S: ForceScheme<T, 1>>(spec: &str, scheme: S) {
+        let spec: SchemeSpec = spec.parse().unwrap();
+        let tube = ShockTube::sod().scene::<T, 1>(400, spec.eta(1)).unwrap();
+        let mut boxed = spec.simulation(tube.clone(), RunConfig::default()).unwrap();
+        let mut concrete = tube.into_simulation(scheme, RunConfig::default()).unwrap();
+        for _ in 0..20 {
+            boxed.advance(1.0).unwrap();
+            concrete.advance(1.0).unwrap();
+        }
+        assert_eq!(boxed.scheme_name(), concrete.scheme().name());
+        assert_eq!(boxed.time().to_bits(), concrete.time().to_bits());
+        let (a, b) = (boxed.particles(), concrete.particles());
+        for i in 0..a.len() {
+            assert_eq!(a.x[i], b.x[i], "{spec}: x of particle {i}");
+            assert_eq!(a.v[i], b.v[i], "{spec}: v of particle {i}");
+            assert_eq!(a.u[i], b.u[i], "{spec}: u of particle {i}");
+        }
+    }
+    compare::<f64, _>("sph", StandardSph::new(CubicSpline, 2.0));
+    compare::<f32, _>("cw03/hllc", Gsph::cw03(CubicSpline, Hllc::default(), 2.0));
+    compare::<f64, _>(
+        "gsph2/exact/cubic/mc",
+        Gsph::i02(Gaussian, Cubic::new(), Exact::default(), Order::Second, 1.5).with_limiter(Mc),
+    );
+}
+
+/// Outside f32/f64 in 1-3 D a spec's boxed simulation is a typed error, not a panic.
+#[test]
+fn boxed_simulation_refuses_four_dimensions() {
+    use gsph::nalgebra::SVector;
+    use gsph::{Boundary, Domain, IdealGas, ParticleInit, Particles, RunConfig, Scene};
+    let particles = Particles::new(ParticleInit {
+        x: vec![SVector::<f64, 4>::repeat(0.5)],
+        v: vec![SVector::zeros()],
+        m: vec![1.0],
+        u: vec![1.0],
+        h: vec![0.1],
+    })
+    .unwrap();
+    let scene = Scene {
+        domain: Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic)
+            .unwrap(),
+        eos: IdealGas::new(5.0 / 3.0).unwrap(),
+        particles,
+    };
+    let spec: SchemeSpec = "sph".parse().unwrap();
+    match spec.simulation(scene, RunConfig::default()) {
+        Err(gsph::Error::UnsupportedInstance { precision, dim }) => {
+            assert_eq!((precision, dim), ("f64", 4));
+        }
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a 4-D spec simulation was built"),
+    }
 }

@@ -16,35 +16,26 @@
 //! order 1 less that spread; every scheme at least 0.6.
 
 use gsph::scene::{ShockTube, l1_errors};
-use gsph::select::{SchemeSpec, SchemeVisitor};
+use gsph::select::SchemeSpec;
 use gsph::{ForceScheme, Real, RunConfig};
 
-struct Sod(usize);
-
-impl<T: Real> SchemeVisitor<T, 1> for Sod {
-    type Output = (f64, Vec<(f64, f64)>);
-    fn visit<S: ForceScheme<T, 1>>(self, scheme: S) -> Self::Output {
-        let sod = ShockTube::sod();
-        let tube = sod.scene::<T, 1>(self.0, scheme.eta()).unwrap();
-        let mut sim = tube.simulation(scheme, RunConfig::default()).unwrap();
-        sim.run_until(0.2, |_| true).unwrap();
-        let l1 = l1_errors(sod.exact(), sim.particles(), 0.2).rho;
-        let mut profile: Vec<(f64, f64)> = (0..sim.particles().len())
-            .map(|i| {
-                (
-                    sim.particles().x[i][0].to_f64(),
-                    sim.particles().rho[i].to_f64(),
-                )
-            })
-            .collect();
-        profile.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
-        (l1, profile)
-    }
+/// L1(ρ) of Sod at t = 0.2 with `spec` at `n` particles, and the density profile sorted by x.
+fn run<T: Real>(spec: &SchemeSpec, n: usize) -> (f64, Vec<(f64, f64)>) {
+    let sod = ShockTube::sod();
+    let tube = sod.scene::<T, 1>(n, spec.eta(1)).unwrap();
+    let mut sim = spec.simulation(tube, RunConfig::default()).unwrap();
+    sim.run_until(0.2, &mut |_| true).unwrap();
+    let p = sim.particles();
+    let l1 = l1_errors(sod.exact(), p, 0.2).rho;
+    let mut profile: Vec<(f64, f64)> = (0..p.len())
+        .map(|i| (p.x[i][0].to_f64(), p.rho[i].to_f64()))
+        .collect();
+    profile.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+    (l1, profile)
 }
 
 fn l1(spec: &str, n: usize) -> f64 {
-    let spec: SchemeSpec = spec.parse().unwrap();
-    spec.visit::<f64, 1, _>(Sod(n)).0
+    run::<f64>(&spec.parse().unwrap(), n).0
 }
 
 /// Largest difference between the local orders of a scheme over the two resolution steps.
@@ -110,8 +101,8 @@ fn sod_l1_convergence_and_ranking() {
 fn sod_f32_matches_f64() {
     for name in ["sph", "gsph2/exact/linear/minmod"] {
         let spec: SchemeSpec = name.parse().unwrap();
-        let (l64, p64) = spec.visit::<f64, 1, _>(Sod(600));
-        let (l32, p32) = spec.visit::<f32, 1, _>(Sod(600));
+        let (l64, p64) = run::<f64>(&spec, 600);
+        let (l32, p32) = run::<f32>(&spec, 600);
         assert!(
             (l32 / l64 - 1.0).abs() < 1e-2,
             "{name}: L1 f32 {l32:e} vs f64 {l64:e}"

@@ -28,9 +28,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gsph::scene::{ShockTube, l1_errors};
-use gsph::select::{Family, SchemeSpec, SchemeVisitor, SolverKind};
+use gsph::select::{Family, SchemeSpec, SolverKind};
 use gsph::timing::task_times;
-use gsph::{ForceScheme, Real, RunConfig};
+use gsph::{Real, RunConfig};
 use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
 
@@ -230,41 +230,37 @@ fn panic_message(e: Box<dyn std::any::Any + Send>) -> String {
     )
 }
 
-struct Sod {
-    n: usize,
-}
-
-impl<T: Real> SchemeVisitor<T, 1> for Sod {
-    type Output = Result<Outcome, String>;
-    fn visit<S: ForceScheme<T, 1>>(self, scheme: S) -> Self::Output {
-        let sod = ShockTube::sod();
-        let tube = sod
-            .scene::<T, 1>(self.n, scheme.eta())
-            .map_err(|e| e.to_string())?;
-        let n = tube.particles.len();
-        let mut sim = tube
-            .simulation(scheme, RunConfig::default())
-            .map_err(|e| e.to_string())?;
-        let before = task_times();
-        let start = Instant::now();
-        let steps = sim.run_until(T_END, |_| true).map_err(|e| e.to_string())?;
-        let wall = start.elapsed().as_secs_f64();
-        let cpu = match (before, task_times()) {
-            (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
-            _ => None,
-        };
-        let l1 = l1_errors(sod.exact(), sim.particles(), T_END);
-        Ok(Outcome {
-            n,
-            steps,
-            wall,
-            cpu,
-            error: l1.rho,
-            l1: Some([l1.rho, l1.u, l1.p]),
-            ratio: None,
-            neighbours: Some(sim.neighbour_counts()),
-        })
-    }
+/// Sod at `n` particles with `spec` in precision `T`, to [`T_END`].
+fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome, String> {
+    let sod = ShockTube::sod();
+    let tube = sod
+        .scene::<T, 1>(n, spec.eta(1))
+        .map_err(|e| e.to_string())?;
+    let n = tube.particles.len();
+    let mut sim = spec
+        .simulation(tube, RunConfig::default())
+        .map_err(|e| e.to_string())?;
+    let before = task_times();
+    let start = Instant::now();
+    let steps = sim
+        .run_until(T_END, &mut |_| true)
+        .map_err(|e| e.to_string())?;
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = match (before, task_times()) {
+        (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+        _ => None,
+    };
+    let l1 = l1_errors(sod.exact(), sim.particles(), T_END);
+    Ok(Outcome {
+        n,
+        steps,
+        wall,
+        cpu,
+        error: l1.rho,
+        l1: Some([l1.rho, l1.u, l1.p]),
+        ratio: None,
+        neighbours: Some(sim.neighbour_counts()),
+    })
 }
 
 fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outcome, String> {
@@ -273,8 +269,8 @@ fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outc
     // A panic inside the library must not end a long matrix: it becomes a failed run.
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         pool.install(|| match precision {
-            Precision::F64 => spec.visit::<f64, 1, _>(Sod { n }),
-            Precision::F32 => spec.visit::<f32, 1, _>(Sod { n }),
+            Precision::F64 => sod::<f64>(&spec, n),
+            Precision::F32 => sod::<f32>(&spec, n),
         })
     }));
     match r {

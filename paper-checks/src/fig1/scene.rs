@@ -2,8 +2,8 @@
 //! one force evaluation per scheme; the only place of the figure that names schemes.
 
 use gsph::nalgebra::SVector;
-use gsph::select::{SchemeSpec, SchemeVisitor};
-use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, RunConfig, Simulation};
+use gsph::select::SchemeSpec;
+use gsph::{Boundary, Domain, IdealGas, Particles, RunConfig};
 
 use super::analysis::{Profile, analyse};
 use super::{Case, Config, GAMMA, P0, SCHEMES, SLAB_ROWS};
@@ -81,11 +81,6 @@ fn build_scene<const D: usize>(case: &Case) -> Scene<D> {
     }
 }
 
-/// The force evaluation on a built scene, for any scheme.
-struct Eval<'a, const D: usize> {
-    scene: &'a Scene<D>,
-}
-
 /// What one scheme computed on the scene: accelerations and the particles' state.
 pub(super) struct Raw<const D: usize> {
     pub(super) name: String,
@@ -98,68 +93,72 @@ pub(super) struct Raw<const D: usize> {
     pub(super) p_dev: f64,
 }
 
-impl<const D: usize> SchemeVisitor<f64, D> for Eval<'_, D> {
-    type Output = Result<Raw<D>>;
-    fn visit<S: ForceScheme<f64, D>>(self, scheme: S) -> Self::Output {
-        let eta = scheme.eta();
-        let sc = self.scene;
-        let eos = IdealGas::new(GAMMA)?;
-        let n = sc.x.len();
-        let h0: Vec<f64> = sc
-            .rho0
+/// One force evaluation of `spec` on the scene, with u_i iterated until every P_i = P0.
+fn evaluate<const D: usize>(spec: &SchemeSpec, sc: &Scene<D>) -> Result<Raw<D>> {
+    let eta = spec.eta(D);
+    let eos = IdealGas::new(GAMMA)?;
+    let n = sc.x.len();
+    let h0: Vec<f64> = sc
+        .rho0
+        .iter()
+        .map(|&rho| eta * (sc.m / rho).powf(1.0 / D as f64))
+        .collect();
+    let u: Vec<f64> = sc.rho0.iter().map(|&rho| eos.energy(rho, P0)).collect();
+    let particles = Particles::new(gsph::ParticleInit {
+        x: sc.x.clone(),
+        v: vec![SVector::zeros(); n],
+        m: vec![sc.m; n],
+        u,
+        h: h0,
+    })?;
+    let domain = Domain::new(sc.lo, sc.hi, [Boundary::Periodic; D])?;
+    let config = RunConfig {
+        sort_every: 0,
+        ..RunConfig::default()
+    };
+    let mut sim = spec.simulation(
+        gsph::Scene {
+            domain,
+            eos,
+            particles,
+        },
+        config,
+    )?;
+    let name = sim.scheme_name();
+    // Densities, then u_i = P0/((γ−1)ρ_i) until every P_i = P0 (h converges at once).
+    let mut p_dev = f64::INFINITY;
+    for _ in 0..6 {
+        sim.evaluate()?;
+        p_dev = sim
+            .particles()
+            .p
             .iter()
-            .map(|&rho| eta * (sc.m / rho).powf(1.0 / D as f64))
-            .collect();
-        let u: Vec<f64> = sc.rho0.iter().map(|&rho| eos.energy(rho, P0)).collect();
-        let particles = Particles::new(gsph::ParticleInit {
-            x: sc.x.clone(),
-            v: vec![SVector::zeros(); n],
-            m: vec![sc.m; n],
-            u,
-            h: h0,
-        })?;
-        let domain = Domain::new(sc.lo, sc.hi, [Boundary::Periodic; D])?;
-        let config = RunConfig {
-            sort_every: 0,
-            ..RunConfig::default()
-        };
-        let name = scheme.name();
-        let mut sim = Simulation::new(scheme, domain, eos, particles, config)?;
-        // Densities, then u_i = P0/((γ−1)ρ_i) until every P_i = P0 (h converges at once).
-        let mut p_dev = f64::INFINITY;
-        for _ in 0..6 {
-            sim.evaluate()?;
-            p_dev = sim
-                .particles()
-                .p
-                .iter()
-                .map(|p| (p / P0 - 1.0).abs())
-                .fold(0.0, f64::max);
-            if p_dev < 1e-13 {
-                break;
-            }
-            for i in 0..n {
-                sim.particles_mut().u[i] = eos.energy(sim.particles().rho[i], P0);
-            }
+            .map(|p| (p / P0 - 1.0).abs())
+            .fold(0.0, f64::max);
+        if p_dev < 1e-13 {
+            break;
         }
-        let p = sim.particles();
-        Ok(Raw {
-            name,
-            eta,
-            a: sim.derivatives().a.clone(),
-            m: p.m.clone(),
-            rho: p.rho.clone(),
-            p: p.p.clone(),
-            h: p.h.clone(),
-            p_dev,
-        })
+        for i in 0..n {
+            let rho = sim.particles().rho[i];
+            sim.particles_mut().u[i] = eos.energy(rho, P0);
+        }
     }
+    let p = sim.particles();
+    Ok(Raw {
+        name,
+        eta,
+        a: sim.derivatives().a.clone(),
+        m: p.m.clone(),
+        rho: p.rho.clone(),
+        p: p.p.clone(),
+        h: p.h.clone(),
+        p_dev,
+    })
 }
 
 fn run_dim<const D: usize>(name: &str, case: Case) -> Result<Profile> {
     let scene = build_scene::<D>(&case);
-    let mut raw = crate::variants::visit::<f64, D, _>(name, Eval { scene: &scene })
-        .map_err(|e| Error::Scheme(e.to_string()))??;
+    let mut raw = evaluate(&crate::variants::parse(name)?, &scene)?;
     raw.name = label(name)?;
     Ok(analyse(case, &scene, &raw))
 }
@@ -194,10 +193,7 @@ pub fn all_profiles(cfg: &Config) -> Result<Vec<Profile>> {
 /// The label of a scheme in rows and outputs: the canonical form of its spec (`gsph2/exact` →
 /// `gsph2/exact/linear/minmod`).
 pub fn label(name: &str) -> Result<String> {
-    Ok(name
-        .parse::<SchemeSpec>()
-        .map_err(|e| Error::Scheme(e.to_string()))?
-        .to_string())
+    Ok(crate::variants::parse(name)?.to_string())
 }
 
 /// The labels of [`SCHEMES`], in their order.

@@ -79,7 +79,7 @@ pub use output::write_outputs;
 pub use rows::rows;
 pub use scene::{
     Layout, SchemeRun, displacement, run_all, run_damping, run_damping_f32, run_damping_full,
-    run_named, run_scheme,
+    run_named,
 };
 
 /// γ of the paper's tests.

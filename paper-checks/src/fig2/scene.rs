@@ -5,8 +5,8 @@
 use std::time::Instant;
 
 use gsph::nalgebra::SVector;
-use gsph::select::{SchemeSpec, SchemeVisitor};
-use gsph::{Boundary, Domain, ForceScheme, IdealGas, Particles, Real, RunConfig, Simulation};
+use gsph::select::SchemeSpec;
+use gsph::{Boundary, Domain, DynSimulation, IdealGas, Particles, Real, RunConfig};
 
 use super::analysis::{DampingRun, Meta, Snapshot, amplitude, kinetic};
 use super::{AMPLITUDE, Equilibrium, GAMMA, KAPPA, L, SCHEMES, SNAPSHOTS, T_SC};
@@ -118,120 +118,125 @@ fn scene(lay: &Layout) -> Scene {
     }
 }
 
-/// The damping run on the scene of a layout, for any scheme.
-struct Run<'a> {
-    lay: Layout,
+/// The scene of a layout in precision `T` with h = η √(m/ρ_layer): positions, zero velocities,
+/// u from the layer densities, tags indexing `meta`.
+fn build<T: Real>(sc: &Scene, eta: f64) -> Result<gsph::Scene<T, 2>> {
+    let n = sc.x.len();
+    let eos = IdealGas::new(T::c(GAMMA))?;
+    let p0 = 1.0 / GAMMA; // ρ_u c_u² / γ with ρ_u = c_u = 1
+    let x: Vec<SVector<T, 2>> =
+        sc.x.iter()
+            .map(|p| SVector::<T, 2>::new(T::c(p[0]), T::c(p[1])))
+            .collect();
+    let u: Vec<T> = sc
+        .rho0
+        .iter()
+        .map(|&r| T::c(p0 / ((GAMMA - 1.0) * r)))
+        .collect();
+    let h: Vec<T> = sc
+        .rho0
+        .iter()
+        .map(|&r| T::c(eta * (sc.m / r).sqrt()))
+        .collect();
+    let particles = Particles::new(gsph::ParticleInit {
+        x,
+        v: vec![SVector::zeros(); n],
+        m: vec![T::c(sc.m); n],
+        u,
+        h,
+    })
+    .and_then(|p| p.with_tags((0..n as u32).collect()))?;
+    let domain = Domain::new(
+        SVector::<T, 2>::new(T::c(-L), T::c(-L)),
+        SVector::<T, 2>::new(T::c(L), T::c(L)),
+        [Boundary::Periodic, Boundary::Mirror],
+    )?;
+    Ok(gsph::Scene {
+        domain,
+        eos,
+        particles,
+    })
+}
+
+/// Runs a simulation of the scene `sc` to `t_end` (t_sc), recording the amplitude ratio and the
+/// kinetic energy after every step and the particles at the snapshot times `snaps`.
+fn drive<T: Real>(
+    sim: &mut dyn DynSimulation<T, 2>,
+    sc: &Scene,
     t_end: f64,
-    snaps: &'a [f64],
+    snaps: &[f64],
     eq: Equilibrium,
-}
-
-impl<T: Real> SchemeVisitor<T, 2> for Run<'_> {
-    type Output = Result<(DampingRun, Vec<Snapshot>)>;
-    fn visit<S: ForceScheme<T, 2>>(self, scheme: S) -> Self::Output {
-        let eta = scheme.eta();
-        let sc = scene(&self.lay);
-        let n = sc.x.len();
-        let eos = IdealGas::new(T::c(GAMMA))?;
-        let p0 = 1.0 / GAMMA; // ρ_u c_u² / γ with ρ_u = c_u = 1
-        let x: Vec<SVector<T, 2>> =
-            sc.x.iter()
-                .map(|p| SVector::<T, 2>::new(T::c(p[0]), T::c(p[1])))
-                .collect();
-        let u: Vec<T> = sc
-            .rho0
-            .iter()
-            .map(|&r| T::c(p0 / ((GAMMA - 1.0) * r)))
-            .collect();
-        let h: Vec<T> = sc
-            .rho0
-            .iter()
-            .map(|&r| T::c(eta * (sc.m / r).sqrt()))
-            .collect();
-        let particles = Particles::new(gsph::ParticleInit {
-            x,
-            v: vec![SVector::zeros(); n],
-            m: vec![T::c(sc.m); n],
-            u,
-            h,
-        })
-        .and_then(|p| p.with_tags((0..n as u32).collect()))?;
-        let domain = Domain::new(
-            SVector::<T, 2>::new(T::c(-L), T::c(-L)),
-            SVector::<T, 2>::new(T::c(L), T::c(L)),
-            [Boundary::Periodic, Boundary::Mirror],
-        )?;
-        let mut sim = Simulation::new(scheme, domain, eos, particles, RunConfig::default())?;
-        if self.eq == Equilibrium::Particle {
-            sim.refresh()?;
-            for i in 0..n {
-                let rho = sim.particles().rho[i];
-                sim.particles_mut().u[i] = eos.energy(rho, T::c(p0));
-            }
+) -> Result<(DampingRun, Vec<Snapshot>)> {
+    let n = sc.x.len();
+    if eq == Equilibrium::Particle {
+        let (eos, p0) = (*sim.eos(), T::c(1.0 / GAMMA));
+        sim.refresh()?;
+        for i in 0..n {
+            let rho = sim.particles().rho[i];
+            sim.particles_mut().u[i] = eos.energy(rho, p0);
         }
-        let meta = &sc.meta;
-        let a0 = amplitude(sim.particles(), meta);
-        let mut run = DampingRun {
-            n,
-            steps: 0,
-            wall_s: 0.0,
-            times: Vec::new(),
-            ratio: Vec::new(),
-            kinetic: Vec::new(),
-        };
-        let mut snaps = Vec::new();
-        let snap = |sim: &Simulation<T, 2, S>| Snapshot {
-            t: sim.time() / T_SC,
-            points: sim
-                .particles()
-                .x
-                .iter()
-                .zip(&sim.particles().tag)
-                .map(|(p, &t)| {
-                    (
-                        p[0].to_f64(),
-                        p[1].to_f64(),
-                        meta[t as usize].layer as usize,
-                    )
-                })
-                .collect(),
-        };
-        // Segments end exactly at the snapshot times.
-        let mut stops: Vec<f64> = self
-            .snaps
-            .iter()
-            .copied()
-            .filter(|&t| t > 0.0 && t < self.t_end)
-            .collect();
-        stops.push(self.t_end);
-        if self.snaps.contains(&0.0) {
-            snaps.push(snap(&sim));
-        }
-        let start = Instant::now();
-        for stop in stops {
-            let times = &mut run.times;
-            let ratio = &mut run.ratio;
-            let kin = &mut run.kinetic;
-            sim.run_until(stop * T_SC, |s| {
-                let t = s.time() / T_SC;
-                if times.last().is_none_or(|&l| t > l) {
-                    times.push(t);
-                    ratio.push(amplitude(s.particles(), meta) / a0);
-                    kin.push(kinetic(s.particles()));
-                }
-                true
-            })?;
-            if self.snaps.iter().any(|&t| (t - stop).abs() < 1e-12) {
-                snaps.push(snap(&sim));
-            }
-        }
-        run.wall_s = start.elapsed().as_secs_f64();
-        run.steps = sim.step();
-        Ok((run, snaps))
     }
+    let meta = &sc.meta;
+    let a0 = amplitude(sim.particles(), meta);
+    let mut run = DampingRun {
+        n,
+        steps: 0,
+        wall_s: 0.0,
+        times: Vec::new(),
+        ratio: Vec::new(),
+        kinetic: Vec::new(),
+    };
+    let mut shots = Vec::new();
+    let snap = |sim: &dyn DynSimulation<T, 2>| Snapshot {
+        t: sim.time() / T_SC,
+        points: sim
+            .particles()
+            .x
+            .iter()
+            .zip(&sim.particles().tag)
+            .map(|(p, &t)| {
+                (
+                    p[0].to_f64(),
+                    p[1].to_f64(),
+                    meta[t as usize].layer as usize,
+                )
+            })
+            .collect(),
+    };
+    // Segments end exactly at the snapshot times.
+    let mut stops: Vec<f64> = snaps
+        .iter()
+        .copied()
+        .filter(|&t| t > 0.0 && t < t_end)
+        .collect();
+    stops.push(t_end);
+    if snaps.contains(&0.0) {
+        shots.push(snap(sim));
+    }
+    let start = Instant::now();
+    for stop in stops {
+        let times = &mut run.times;
+        let ratio = &mut run.ratio;
+        let kin = &mut run.kinetic;
+        sim.run_until(stop * T_SC, &mut |s| {
+            let t = s.time() / T_SC;
+            if times.last().is_none_or(|&l| t > l) {
+                times.push(t);
+                ratio.push(amplitude(s.particles(), meta) / a0);
+                kin.push(kinetic(s.particles()));
+            }
+            true
+        })?;
+        if snaps.iter().any(|&t| (t - stop).abs() < 1e-12) {
+            shots.push(snap(sim));
+        }
+    }
+    run.wall_s = start.elapsed().as_secs_f64();
+    run.steps = sim.step();
+    Ok((run, shots))
 }
 
-/// Runs the damping test with `spec` at `nx` upper columns to `t_end_over_tsc` (f64), taking
+/// Runs the damping test with `spec` at `nx` upper columns to `t_end_over_tsc`, taking
 /// snapshots at `snap_times` (t_sc), with the given equilibrium.
 #[allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -249,30 +254,9 @@ pub fn run_damping_full<T: Real>(
             "t_end must be positive, got {t_end_over_tsc}"
         )));
     }
-    spec.visit::<T, 2, _>(Run {
-        lay: Layout::for_nx(nx),
-        t_end: t_end_over_tsc,
-        snaps: snap_times,
-        eq,
-    })
-}
-
-/// The damping test with a scheme built by the caller (any [`ForceScheme`], e.g. a variant
-/// with another kernel or viscosity); its η sets the initial h = η √(m/ρ).
-pub fn run_scheme<T: Real, S: ForceScheme<T, 2>>(
-    scheme: S,
-    nx: usize,
-    t_end_over_tsc: f64,
-    snap_times: &[f64],
-    eq: Equilibrium,
-) -> Result<(DampingRun, Vec<Snapshot>)> {
-    Run {
-        lay: Layout::for_nx(nx),
-        t_end: t_end_over_tsc,
-        snaps: snap_times,
-        eq,
-    }
-    .visit(scheme)
+    let sc = scene(&Layout::for_nx(nx));
+    let mut sim = spec.simulation(build::<T>(&sc, spec.eta(2))?, RunConfig::default())?;
+    drive(sim.as_mut(), &sc, t_end_over_tsc, snap_times, eq)
 }
 
 /// The damping test in f64 (for speed–accuracy charts): ratio and kinetic energy over time.
@@ -295,16 +279,7 @@ pub struct SchemeRun {
 
 /// Runs the named scheme (a spec or a variant of [`crate::variants`]) to 4 t_sc at `nx`.
 pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun> {
-    let (run, snapshots) = crate::variants::visit::<f64, 2, _>(
-        name,
-        Run {
-            lay: Layout::for_nx(nx),
-            t_end: 4.0,
-            snaps: &SNAPSHOTS,
-            eq,
-        },
-    )
-    .map_err(|e| Error::Scheme(e.to_string()))??;
+    let (run, snapshots) = run_damping_full::<f64>(&crate::variants::parse(name)?, nx, 4.0, &SNAPSHOTS, eq)?;
     Ok(SchemeRun {
         label: crate::fig1::scene::label(name)?,
         run,
