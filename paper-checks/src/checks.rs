@@ -4,19 +4,22 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{fig1, fig2};
+use crate::{fig1, fig2, fig3};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Settings {
     /// Fig. 2 resolution: upper-layer columns.
     pub nx: usize,
+    /// KHI resolution (Figs. 3-4): upper-layer columns.
+    pub khi_columns: usize,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Self {
             nx: fig2::NX_DEFAULT,
+            khi_columns: fig3::COLUMNS,
         }
     }
 }
@@ -31,7 +34,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 2] = [
+pub static CHECKS: [Check; 4] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -42,6 +45,17 @@ pub static CHECKS: [Check; 2] = [
         name: "fig2",
         about: "perturbation damping test of section 3.2 to 4 t_sc",
         run: |s, out| fig2::check(s.nx, out),
+    },
+    Check {
+        name: "fig3",
+        about: "KHI between layers 1:2 to 2 tau_KH (growth rate against linear theory,\n\
+                roll-up; I02 GSPH, standard SPH, first-order GSPH, CW03)",
+        run: |s, out| fig3::check(s.khi_columns, out),
+    },
+    Check {
+        name: "fig4",
+        about: "pressure noise at the interface of the fig3 runs (I02 GSPH against SPH)",
+        run: |s, out| fig3::check_pressure(s.khi_columns, out),
     },
 ];
 

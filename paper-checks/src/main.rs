@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use paper_checks::checks::{self, CHECKS, Check, Settings};
 use paper_checks::report::{self, Row};
-use paper_checks::{Error, Result, fig2};
+use paper_checks::{Error, Result, fig2, fig3};
 
 /// The help text, with one entry per check of [`CHECKS`].
 fn help() -> String {
@@ -33,19 +33,26 @@ fn help() -> String {
 paper-checks: numerical checks of Cha, Inutsuka & Nayakshin (2010), 'Kelvin-Helmholtz
 instabilities with Godunov SPH', with gsph.
 
-Usage: paper-checks [--check {names}] [--out <dir>] [--nx <n>] [--json] [--help]
+Usage: paper-checks [--check {names}] [--out <dir>] [--nx <n>] [--columns <n>] [--json]
 
   --check {names}  run one check (default: all)
 {checks}  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
                      (default paper-checks/out)
   --nx <n>           Fig. 2 resolution: upper-layer columns (default {nx}, N = 2520;
                      80 gives N = 10080)
+  --columns <n>      KHI resolution (fig3, fig4): upper-layer columns (default {columns},
+                     N = {khi_n}; the paper's N = 1e5 is about 240)
+  --study            instead of the checks, the KHI resolution study: I02 GSPH on the
+                     1:2 scene at {study} columns to 1 tau_KH
   --json             print the rows as a JSON array instead of a table
   --help             this text
 
 Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run error.",
         names = names.join("|"),
         nx = fig2::NX_DEFAULT,
+        columns = fig3::COLUMNS,
+        study = fig3::STUDY_COLUMNS.map(|c| c.to_string()).join(", "),
+        khi_n = gsph::scene::khi::Khi::cin10_1to2().layout(fig3::COLUMNS).len(),
     )
 }
 
@@ -54,6 +61,7 @@ struct Opts {
     out: PathBuf,
     settings: Settings,
     json: bool,
+    study: bool,
 }
 
 fn parse() -> Result<Option<Opts>> {
@@ -62,6 +70,7 @@ fn parse() -> Result<Option<Opts>> {
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/out")),
         settings: Settings::default(),
         json: false,
+        study: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -72,6 +81,7 @@ fn parse() -> Result<Option<Opts>> {
         match a.as_str() {
             "--help" | "-h" => return Ok(None),
             "--json" => o.json = true,
+            "--study" => o.study = true,
             "--check" => {
                 let c = value("--check")?;
                 let names: Vec<&str> = CHECKS.iter().map(|c| c.name).collect();
@@ -84,6 +94,13 @@ fn parse() -> Result<Option<Opts>> {
                 o.checks = vec![check];
             }
             "--out" => o.out = PathBuf::from(value("--out")?),
+            "--columns" => {
+                let v = value("--columns")?;
+                o.settings.khi_columns =
+                    v.parse().ok().filter(|&n: &usize| n >= 16).ok_or_else(|| {
+                        Error::Usage(format!("--columns needs an integer >= 16, got '{v}'"))
+                    })?;
+            }
             "--nx" => {
                 let v = value("--nx")?;
                 o.settings.nx = v.parse().ok().filter(|&n: &usize| n >= 8).ok_or_else(|| {
@@ -113,7 +130,17 @@ fn main() -> ExitCode {
         }
     };
     let mut rows: Vec<Row> = Vec::new();
-    for c in &opts.checks {
+    if opts.study {
+        match fig3::study(Some(&opts.out)) {
+            Ok(r) => rows.extend(r),
+            Err(e) => {
+                eprintln!("error: fig3 study: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let checks: &[&Check] = if opts.study { &[] } else { &opts.checks };
+    for c in checks {
         let t = Instant::now();
         match (c.run)(&opts.settings, Some(&opts.out)) {
             Ok(r) => {

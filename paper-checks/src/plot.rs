@@ -100,11 +100,24 @@ pub struct Scatter {
     pub dot_px: u32,
 }
 
+/// A map panel: a field on a pixel grid ([`crate::render::Map`]) drawn with a colour scale
+/// from `range.0` (dark) to `range.1` (bright), equal aspect, with a colour bar on the right.
+/// Values outside the range are drawn at its ends; NaN pixels are left white.
+#[derive(Clone, Debug)]
+pub struct MapPanel {
+    pub title: String,
+    pub map: crate::render::Map,
+    pub range: (f64, f64),
+    /// Label of the colour bar.
+    pub label: String,
+}
+
 /// One cell of a figure grid.
 #[derive(Clone, Debug)]
 pub enum Cell {
     Chart(Panel),
     Scatter(Scatter),
+    Map(MapPanel),
 }
 
 /// A grid of panels with a title on top. Cells fill the grid row by row; fewer cells than
@@ -242,6 +255,7 @@ fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -
         match cell {
             Cell::Chart(panel) => draw_panel(area, panel, base)?,
             Cell::Scatter(sc) => draw_scatter(area, sc, base)?,
+            Cell::Map(m) => draw_map(area, m, base)?,
         }
     }
     root.present()?;
@@ -785,4 +799,131 @@ mod tests {
         assert_eq!(decades(0.5, 20.0), (0.5, 20.0));
         assert_eq!(log_label(&1e-3), "1e-3");
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Map panels
+
+/// Anchors of the colour scale (matplotlib's viridis at 0, 1/8, ..., 1), interpolated linearly.
+const VIRIDIS: [(u8, u8, u8); 9] = [
+    (68, 1, 84),
+    (71, 44, 122),
+    (59, 81, 139),
+    (44, 113, 142),
+    (33, 144, 141),
+    (39, 173, 129),
+    (92, 200, 99),
+    (170, 220, 50),
+    (253, 231, 37),
+];
+
+/// The colour of `f` in [0, 1] (clamped).
+fn scale_colour(f: f64) -> RGBColor {
+    let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 };
+    let x = f * (VIRIDIS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
+    let w = x - i as f64;
+    let mix = |a: u8, b: u8| (a as f64 + w * (b as f64 - a as f64)).round() as u8;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_map<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    mp: &MapPanel,
+    base: f64,
+) -> Result<()> {
+    let m = &mp.map;
+    if m.nx == 0 || m.ny == 0 || m.values.len() != m.nx * m.ny {
+        return err(format!(
+            "map of {}x{} pixels holds {} values",
+            m.nx,
+            m.ny,
+            m.values.len()
+        ));
+    }
+    let (vlo, vhi) = resolve_range(Some(mp.range), std::iter::empty(), false, "map value")?;
+    let area = with_title(area, &mp.title, base)?;
+    let (w, _) = area.dim_in_pixel();
+    let bar_w = (base * 6.5).round() as u32;
+    let (plot_area, bar_area) = area.split_horizontally(w.saturating_sub(bar_w).max(1));
+    let (xlo, xhi) = (m.lo[0], m.lo[0] + m.pixel * m.nx as f64);
+    let (ylo, yhi) = (m.lo[1], m.lo[1] + m.pixel * m.ny as f64);
+    let (pw, ph) = plot_area.dim_in_pixel();
+    let fr = Frame {
+        x_label: (base * 1.9).round() as u32,
+        ..frame(base)
+    };
+    let y_label = (base * 3.2).round() as u32;
+    let avail_w = pw.saturating_sub(2 * fr.margin + y_label).max(1) as f64;
+    let avail_h = ph.saturating_sub(2 * fr.margin + fr.x_label).max(1) as f64;
+    let aspect = (xhi - xlo) / (yhi - ylo);
+    let (bw, bh) = if avail_w / avail_h > aspect {
+        (avail_h * aspect, avail_h)
+    } else {
+        (avail_w, avail_w / aspect)
+    };
+    let ex = (avail_w - bw).max(0.0).round() as u32;
+    let ey = (avail_h - bh).max(0.0).round() as u32;
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin_left(fr.margin + ex / 2)
+        .margin_right(fr.margin + ex - ex / 2)
+        .margin_top(fr.margin + ey / 2)
+        .margin_bottom(fr.margin + ey - ey / 2)
+        .x_label_area_size(fr.x_label)
+        .y_label_area_size(y_label)
+        .build_cartesian_2d(xlo..xhi, ylo..yhi)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(label_count_x(bw.max(1.0) as u32, base))
+        .y_labels(label_count(bh.max(1.0) as u32, base * 0.7))
+        .label_style((FONT, base * TICK_SCALE))
+        .axis_style(BLACK.stroke_width(1))
+        .draw()?;
+    let span = vhi - vlo;
+    chart.draw_series((0..m.ny).flat_map(|iy| {
+        (0..m.nx).filter_map(move |ix| {
+            let v = m.at(ix, iy);
+            v.is_finite().then(|| {
+                let x0 = m.lo[0] + ix as f64 * m.pixel;
+                let y0 = m.lo[1] + iy as f64 * m.pixel;
+                Rectangle::new(
+                    [(x0, y0), (x0 + m.pixel, y0 + m.pixel)],
+                    scale_colour((v - vlo) / span).filled(),
+                )
+            })
+        })
+    }))?;
+    // Colour bar.
+    let (_, bar_h) = bar_area.dim_in_pixel();
+    let top = fr.margin + ey / 2;
+    let bottom = fr.margin + ey - ey / 2 + fr.x_label;
+    let mut bar = ChartBuilder::on(&bar_area)
+        .margin_top(top)
+        .margin_bottom(bottom)
+        .margin_left((base * 0.3).round() as u32)
+        .margin_right((base * 0.3).round() as u32)
+        .y_label_area_size(0)
+        .right_y_label_area_size((base * 3.6).round() as u32)
+        .build_cartesian_2d(0.0..1.0, vlo..vhi)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(label_count(bar_h.saturating_sub(top + bottom).max(1), base * 0.7))
+        .y_desc(mp.label.as_str())
+        .label_style((FONT, base * TICK_SCALE))
+        .axis_desc_style((FONT, base * TICK_SCALE))
+        .axis_style(BLACK.stroke_width(1))
+        .draw()?;
+    let steps = 128;
+    bar.draw_series((0..steps).map(|k| {
+        let a = vlo + span * k as f64 / steps as f64;
+        let b = vlo + span * (k + 1) as f64 / steps as f64;
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            scale_colour((k as f64 + 0.5) / steps as f64).filled(),
+        )
+    }))?;
+    Ok(())
 }
