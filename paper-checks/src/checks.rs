@@ -4,7 +4,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{fig1, fig2, fig3};
+use crate::{fig1, fig2, fig3, fig5, fig6};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,7 +34,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 4] = [
+pub static CHECKS: [Check; 6] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -56,6 +56,16 @@ pub static CHECKS: [Check; 4] = [
         name: "fig4",
         about: "pressure noise at the interface of the fig3 runs (I02 GSPH against SPH)",
         run: |s, out| fig3::check_pressure(s.khi_columns, out),
+    },
+    Check {
+        name: "fig5",
+        about: "KHI between layers 1:10 to 1.25 tau_KH (I02 GSPH, standard SPH)",
+        run: |s, out| fig5::check(s.khi_columns, out),
+    },
+    Check {
+        name: "fig6",
+        about: "the fig3 KHI on a lattice rotated by 45 degrees (I02 GSPH)",
+        run: |s, out| fig6::check(s.khi_columns, out),
     },
 ];
 

@@ -8,6 +8,8 @@ pub mod error;
 pub mod fig1;
 pub mod fig2;
 pub mod fig3;
+pub mod fig5;
+pub mod fig6;
 pub mod kh_theory;
 pub mod khi;
 pub mod khi_metrics;

@@ -40,7 +40,7 @@ pub fn write_mode(setup: &Khi, runs: &[Arc<KhiRun>], dir: &Path, name: &str) -> 
         .iter()
         .enumerate()
         .map(|(k, r)| Series {
-            label: r.scheme.clone(),
+            label: format!("{}, {} columns, N = {}", r.scheme, r.columns, r.n),
             points: r.t.iter().copied().zip(r.amp.iter().copied()).collect(),
             style: Style::Line,
             colour: k,
