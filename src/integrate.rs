@@ -92,6 +92,43 @@ pub struct StepInfo {
     pub step: u64,
 }
 
+/// Everything the next step of a [`Simulation`] reads, taken by [`Simulation::state`] and given
+/// back to [`Simulation::resume`] (e.g. through a checkpoint file).
+///
+/// A step from t^n reads, besides the scheme, box, gas and run parameters:
+/// - the particles: x, v, m, u, tag, and h as the start of the smoothing-length iteration (the
+///   I02 step recomputes ρ, P, c at x^n; the KDK step's Courant criterion reads the c of its last
+///   evaluation, at x^n);
+/// - the derivatives a, du/dt of the last force evaluation: the force criterion
+///   Δt ≤ C_f √(h/|a^{n−1}|) of the I02 step, the first kick of the KDK step;
+/// - whether those derivatives belong to the current positions (`evaluated`: the KDK step then
+///   kicks with them instead of evaluating afresh);
+/// - the step count, which schedules the reordering by grid cell (every
+///   [`RunConfig::sort_every`] steps), and the time, which the end-time clip reads;
+/// - `cell_order`, the permutation that reordering applies: the cell order of the last force
+///   lists, built by the I02 step at x^{n−1}, so not recomputable from the state at t^n.
+///
+/// Resuming a state at t^n therefore continues bit for bit as the simulation it was taken from
+/// would have (with any thread count: every phase of the driver is deterministic across thread
+/// counts).
+#[derive(Clone, Debug, PartialEq)]
+pub struct State<T: Real, const D: usize> {
+    /// x, v, m, u, h, tag and ρ, P, c of the last density evaluation.
+    pub particles: Particles<T, D>,
+    /// dv/dt and du/dt of the last force evaluation (zero before the first).
+    pub derivatives: Derivatives<T, D>,
+    /// Simulation time.
+    pub time: f64,
+    /// Number of steps taken.
+    pub step: u64,
+    /// Whether `derivatives` were evaluated at the current positions and velocities of the
+    /// KDK predictor (true after a KDK step, false after an I02 step).
+    pub evaluated: bool,
+    /// The reordering by grid cell that the next scheduled sort applies (`None` before the first
+    /// force-list build): a permutation of `0..particles.len()`.
+    pub cell_order: Option<Vec<u32>>,
+}
+
 /// A scene in motion: particles, box, equation of state and scheme, stepped to an end time.
 ///
 /// The state is read through accessors ([`Simulation::particles`], [`Simulation::time`], …).
@@ -121,6 +158,8 @@ pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     half_v: Vec<SVector<T, D>>,
     half_u: Vec<T>,
     timings: Timings,
+    /// The cell order of a resumed state, used by the first sort until lists are built.
+    resumed_order: Option<Vec<u32>>,
 }
 
 impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
@@ -157,7 +196,135 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             half_v: Vec::new(),
             half_u: Vec::new(),
             timings: Timings::default(),
+            resumed_order: None,
         })
+    }
+
+    /// A simulation continuing `state` (from [`Simulation::state`]) with `scheme`, `domain`,
+    /// `eos` and `config`, which must be those of the simulation the state was taken from for
+    /// the continuation to be that simulation's, bit for bit.
+    ///
+    /// Validates the scheme, the run parameters and the particles as [`Simulation::new`] does
+    /// (a state outside the box is an [`Error::OutsideDomain`]), and the rest of the state: derivatives as long as the particles
+    /// ([`Error::LengthMismatch`] of [`Quantity::Acceleration`] or [`Quantity::EnergyRate`]) and
+    /// finite ([`Error::InvalidParticle`]), a finite non-negative `time`
+    /// ([`Error::InvalidParameter`] `time`), and `cell_order` a permutation of the particle
+    /// indices ([`Error::InvalidParameter`] `cell_order`). When `evaluated` is set the force lists are rebuilt from the
+    /// saved x and h (those the last KDK evaluation built them from) for the Courant criterion;
+    /// the scheme's workspace is refilled by the next evaluation, so a KDK scheme's
+    /// [`ForceScheme::time_step`] must read only the particles and the lists (the built-in
+    /// schemes do).
+    pub fn resume(
+        scheme: S,
+        domain: Domain<T, D>,
+        eos: IdealGas<T>,
+        state: State<T, D>,
+        config: RunConfig,
+    ) -> Result<Self> {
+        let State {
+            particles,
+            derivatives,
+            time,
+            step,
+            evaluated,
+            cell_order,
+        } = state;
+        let mut sim = Self::new(scheme, domain, eos, particles, config)?;
+        let n = sim.particles.len();
+        let len = |quantity: Quantity, found: usize| {
+            if found == n {
+                Ok(())
+            } else {
+                Err(Error::LengthMismatch {
+                    quantity,
+                    expected: n,
+                    found,
+                })
+            }
+        };
+        len(Quantity::Acceleration, derivatives.a.len())?;
+        len(Quantity::EnergyRate, derivatives.du.len())?;
+        for i in 0..n {
+            let bad = |quantity: Quantity, value: f64| Error::InvalidParticle {
+                index: i,
+                quantity,
+                value,
+            };
+            if !finite(&derivatives.a[i]) {
+                return Err(bad(
+                    Quantity::Acceleration,
+                    derivatives.a[i].norm().to_f64(),
+                ));
+            }
+            if !derivatives.du[i].to_f64().is_finite() {
+                return Err(bad(Quantity::EnergyRate, derivatives.du[i].to_f64()));
+            }
+        }
+        if !(time.is_finite() && time >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "time",
+                value: time,
+                reason: "must be finite and non-negative",
+            });
+        }
+        if let Some(order) = &cell_order {
+            let mut seen = vec![false; n];
+            let ok = order.len() == n
+                && order.iter().all(|&k| {
+                    let k = k as usize;
+                    k < n && !std::mem::replace(&mut seen[k], true)
+                });
+            if !ok {
+                return Err(Error::InvalidParameter {
+                    name: "cell_order",
+                    value: order.len() as f64,
+                    reason: "must be a permutation of the particle indices",
+                });
+            }
+        }
+        sim.derivatives = derivatives;
+        sim.time = time;
+        sim.step = step;
+        sim.resumed_order = cell_order;
+        if evaluated {
+            sim.nb_force.build(
+                &sim.domain,
+                &sim.particles.x,
+                &sim.particles.h,
+                sim.scheme.force_reach(),
+                Reach::Symmetric,
+            )?;
+            if sim.scheme.uses_reverse() {
+                sim.nb_force.compute_reverse();
+            }
+            sim.evaluated = true;
+        }
+        Ok(sim)
+    }
+
+    /// The state the next step reads ([`State`]), for [`Simulation::resume`]. Particles handed
+    /// out by [`Simulation::particles_mut`] and not yet re-checked are taken as edited, with the
+    /// zero derivatives the next step would start from.
+    pub fn state(&self) -> State<T, D> {
+        let n = self.particles.len();
+        let cell_order = if self.nb_force.len() == n {
+            let order = self.nb_force.cell_order();
+            (order.len() == n).then_some(order)
+        } else {
+            self.resumed_order.clone()
+        };
+        State {
+            particles: self.particles.clone(),
+            derivatives: if self.validated {
+                self.derivatives.clone()
+            } else {
+                Derivatives::zeros(n)
+            },
+            time: self.time,
+            step: self.step,
+            evaluated: self.evaluated,
+            cell_order,
+        }
     }
 
     /// The particles: the state x, v, m, u, h, tag and ρ, P, c of the last density evaluation.
@@ -250,6 +417,8 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
 
     /// Density, gradients and force lists at the current positions (no forces).
     fn prepare(&mut self) -> Result<()> {
+        // The force lists built below give the cell order from now on.
+        self.resumed_order = None;
         let ctx = Ctx {
             domain: &self.domain,
             eos: &self.eos,
@@ -560,10 +729,13 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
 
     /// Reorders particles by grid cell of the last force-list build (cache locality).
     pub fn sort_by_cell(&mut self) {
-        if self.nb_force.len() != self.particles.len() {
+        let order = if self.nb_force.len() == self.particles.len() {
+            self.nb_force.cell_order()
+        } else if let Some(order) = self.resumed_order.take() {
+            order
+        } else {
             return;
-        }
-        let order = self.nb_force.cell_order();
+        };
         if order.len() != self.particles.len() {
             return;
         }

@@ -25,7 +25,7 @@ pub use nalgebra;
 pub use domain::{Boundary, Domain};
 pub use eos::IdealGas;
 pub use error::{Error, Quantity, Result};
-pub use integrate::{RunConfig, Simulation, StepInfo};
+pub use integrate::{RunConfig, Simulation, State, StepInfo};
 pub use particles::{ParticleInit, Particles};
 pub use real::Real;
 pub use scene::Scene;

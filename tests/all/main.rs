@@ -8,6 +8,7 @@ mod interpolant;
 mod kernel;
 mod limiter;
 mod neighbours;
+mod resume;
 mod riemann;
 mod scene;
 mod schemes;

@@ -1,0 +1,182 @@
+//! `Simulation::state` and `Simulation::resume`: a resumed run continues bit for bit.
+
+use gsph::interpolant::Linear;
+use gsph::kernel::{CubicSpline, Gaussian};
+use gsph::riemann::Exact;
+use gsph::scene::shear_layer;
+use gsph::{
+    Error, ForceScheme, Gsph, Order, Quantity, RunConfig, Scene, Simulation, StandardSph, State,
+};
+
+/// Every stored bit of two states, field by field; the first difference is named.
+fn assert_same_bits(a: &State<f64, 2>, b: &State<f64, 2>) {
+    assert_eq!(a.time.to_bits(), b.time.to_bits(), "time");
+    assert_eq!(a.step, b.step, "step");
+    assert_eq!(a.evaluated, b.evaluated, "evaluated");
+    assert_eq!(a.cell_order, b.cell_order, "cell_order");
+    let (p, q) = (&a.particles, &b.particles);
+    assert_eq!(p.len(), q.len(), "particle count");
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let vbits = |v: &[gsph::nalgebra::SVector<f64, 2>]| {
+        v.iter()
+            .flat_map(|x| x.iter().map(|c| c.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(vbits(&p.x), vbits(&q.x), "x");
+    assert_eq!(vbits(&p.v), vbits(&q.v), "v");
+    assert_eq!(bits(&p.m), bits(&q.m), "m");
+    assert_eq!(bits(&p.u), bits(&q.u), "u");
+    assert_eq!(bits(&p.h), bits(&q.h), "h");
+    assert_eq!(bits(&p.rho), bits(&q.rho), "rho");
+    assert_eq!(bits(&p.p), bits(&q.p), "p");
+    assert_eq!(bits(&p.c), bits(&q.c), "c");
+    assert_eq!(p.tag, q.tag, "tag");
+    assert_eq!(vbits(&a.derivatives.a), vbits(&b.derivatives.a), "a");
+    assert_eq!(bits(&a.derivatives.du), bits(&b.derivatives.du), "du");
+}
+
+/// Reorders every 4 steps, so that a resume after 8 steps starts with a reorder.
+const CONFIG: RunConfig = RunConfig {
+    force_factor: 0.25,
+    dt_max: f64::INFINITY,
+    dt_min: 1e-12,
+    sort_every: 4,
+};
+
+fn steps<S: ForceScheme<f64, 2>>(sim: &mut Simulation<f64, 2, S>, k: usize) {
+    for _ in 0..k {
+        sim.advance(f64::INFINITY).unwrap();
+    }
+}
+
+/// 2K steps straight against K steps, `state`, `resume` on one thread, K steps; the straight run
+/// uses two threads. With `order_matters` (the I02 step, whose lists at the resume were built at
+/// the previous positions), a resume without the saved cell order must diverge; a KDK resume
+/// rebuilds the lists it needs from the saved state, so the order is recomputed.
+fn resume_is_bit_identical<S: ForceScheme<f64, 2>>(
+    make: impl Fn() -> S + Sync,
+    scene: &Scene<f64, 2>,
+    order_matters: bool,
+) {
+    const K: usize = 8;
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let straight = two.install(|| {
+        let mut sim = scene.simulation(make(), CONFIG).unwrap();
+        steps(&mut sim, 2 * K);
+        sim.state()
+    });
+    let half = two.install(|| {
+        let mut sim = scene.simulation(make(), CONFIG).unwrap();
+        steps(&mut sim, K);
+        sim.state()
+    });
+    assert!(half.cell_order.is_some());
+    let resumed = one.install(|| {
+        let mut sim =
+            Simulation::resume(make(), scene.domain, scene.eos, half.clone(), CONFIG).unwrap();
+        assert_same_bits(&sim.state(), &half);
+        steps(&mut sim, K);
+        sim.state()
+    });
+    assert_same_bits(&resumed, &straight);
+    // The saved cell order matters: without it the reorder at step K is skipped.
+    let unordered = one.install(|| {
+        let state = State {
+            cell_order: None,
+            ..half.clone()
+        };
+        let mut sim = Simulation::resume(make(), scene.domain, scene.eos, state, CONFIG).unwrap();
+        steps(&mut sim, K);
+        sim.state()
+    });
+    assert_eq!(
+        unordered.particles.x == straight.particles.x,
+        !order_matters,
+        "whether the saved cell order changes the continuation"
+    );
+}
+
+#[test]
+fn resumed_i02_run_is_bit_identical() {
+    let scene = shear_layer::<f64>(16, 1.5).unwrap();
+    resume_is_bit_identical(
+        || Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5),
+        &scene,
+        true,
+    );
+}
+
+#[test]
+fn resumed_kdk_run_is_bit_identical() {
+    let scene = shear_layer::<f64>(16, 1.2).unwrap();
+    resume_is_bit_identical(|| StandardSph::new(CubicSpline, 1.2), &scene, false);
+}
+
+#[test]
+fn resume_refuses_inconsistent_states() {
+    let scene = shear_layer::<f64>(16, 1.2).unwrap();
+    let scheme = || StandardSph::new(CubicSpline, 1.2);
+    let mut sim = scene.simulation(scheme(), CONFIG).unwrap();
+    steps(&mut sim, 5);
+    let good = sim.state();
+    let n = good.particles.len();
+    let resume = |state: State<f64, 2>| {
+        Simulation::resume(scheme(), scene.domain, scene.eos, state, CONFIG).err()
+    };
+    assert!(resume(good.clone()).is_none());
+
+    let mut s = good.clone();
+    s.derivatives.du.pop();
+    assert_eq!(
+        resume(s),
+        Some(Error::LengthMismatch {
+            quantity: Quantity::EnergyRate,
+            expected: n,
+            found: n - 1
+        })
+    );
+    let mut s = good.clone();
+    s.derivatives.a[7].x = f64::NAN;
+    assert!(matches!(
+        resume(s),
+        Some(Error::InvalidParticle {
+            index: 7,
+            quantity: Quantity::Acceleration,
+            ..
+        })
+    ));
+    let mut s = good.clone();
+    s.time = -1.0;
+    assert!(matches!(
+        resume(s),
+        Some(Error::InvalidParameter { name: "time", .. })
+    ));
+    let mut s = good.clone();
+    if let Some(order) = &mut s.cell_order {
+        order[1] = order[0];
+    }
+    assert!(matches!(
+        resume(s),
+        Some(Error::InvalidParameter {
+            name: "cell_order",
+            ..
+        })
+    ));
+    let mut s = good.clone();
+    s.particles.h[3] = 0.0;
+    assert!(matches!(
+        resume(s),
+        Some(Error::InvalidParticle {
+            index: 3,
+            quantity: Quantity::SmoothingLength,
+            ..
+        })
+    ));
+}
