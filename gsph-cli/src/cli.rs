@@ -102,7 +102,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "SECONDS")]
     pub checkpoint_every_seconds: Option<f64>,
 
-    /// Output folder [default: runs/<scene>].
+    /// Output folder [default: runs/SCENE].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 

@@ -13,7 +13,14 @@ fn main() -> ExitCode {
     let Command::Run(args) = cli.command;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
-    if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
+    // The first Ctrl-C asks the run to stop after its step and write a checkpoint; a second
+    // one exits at once.
+    let handler = move || {
+        if flag.swap(true, Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+    };
+    if let Err(e) = ctrlc::set_handler(handler) {
         eprintln!("gsph: cannot catch Ctrl-C ({e}); an interrupted run writes no checkpoint");
     }
     match run(

@@ -325,40 +325,6 @@ impl Params {
         })
     }
 
-    /// The keys set here, by name.
-    pub fn keys(&self) -> Vec<&'static str> {
-        let mut keys = Vec::new();
-        macro_rules! set {
-            ($($f:ident),+) => { $(if self.$f.is_some() { keys.push(stringify!($f)); })+ };
-        }
-        set!(
-            scene,
-            scheme,
-            precision,
-            dim,
-            n,
-            nx,
-            left,
-            right,
-            gamma,
-            ends,
-            t_end,
-            max_steps,
-            snapshot_every,
-            diagnostics_every,
-            checkpoint_every_steps,
-            checkpoint_every_seconds,
-            out,
-            threads,
-            quiet,
-            force_factor,
-            dt_max,
-            dt_min,
-            sort_every
-        );
-        keys
-    }
-
     /// Fills in the defaults of the scene and checks every value (a [`ParamError`] naming the
     /// key): a scene and a scheme that parses ([`SchemeSpec`]); `dim` 1, 2 or 3 for shock tubes
     /// (default 1), 2 for the other scenes; `n` ≥ 18 only for shock tubes (default 400), `nx`

@@ -204,11 +204,11 @@ fn round_trip<T: Real, const D: usize, S: ForceScheme<T, D>>(scheme: S, n: usize
     let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["rho", "P", "u", "v", "h", "m", "tag"]);
     for (name, data) in fields {
-        let expected_type_is_native = match (&data, T::NAME) {
-            (IOBuffer::F32(_), "f32") | (IOBuffer::F64(_), "f64") | (IOBuffer::U32(_), _) => true,
-            _ => false,
-        };
-        assert!(expected_type_is_native, "{name} stored as {data:?}");
+        let native = matches!(
+            (&data, T::NAME),
+            (IOBuffer::F32(_), "f32") | (IOBuffer::F64(_), "f64") | (IOBuffer::U32(_), _)
+        );
+        assert!(native, "{name} stored as {data:?}");
         match name.as_str() {
             "rho" => assert_eq!(as_f64(data), bits(&p.rho)),
             "P" => assert_eq!(as_f64(data), bits(&p.p)),
