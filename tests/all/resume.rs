@@ -5,7 +5,8 @@ use gsph::kernel::{CubicSpline, Gaussian};
 use gsph::riemann::Exact;
 use gsph::scene::shear_layer;
 use gsph::{
-    Error, ForceScheme, Gsph, Order, Quantity, RunConfig, Scene, Simulation, StandardSph, State,
+    Error, ForceScheme, Gsph, Integrator, Order, Quantity, RunConfig, Scene, Simulation,
+    StandardSph, State,
 };
 
 /// Every stored bit of two states, field by field; the first difference is named.
@@ -49,10 +50,14 @@ fn steps<S: ForceScheme<f64, 2>>(sim: &mut Simulation<f64, 2, S>, k: usize) {
     }
 }
 
-/// 2K steps straight against K steps, `state`, `resume` on one thread, K steps; the straight run
-/// uses two threads. With `order_matters` (the I02 step, whose lists at the resume were built at
-/// the previous positions), a resume without the saved cell order must diverge; a KDK resume
-/// rebuilds the lists it needs from the saved state, so the order is recomputed.
+/// 2K steps straight (two threads) against k steps, `state`, `resume` on one thread, 2K − k
+/// steps, for k = K (a reorder step: `CONFIG` reorders every 4 steps) and k = K + 1.
+///
+/// Neither the cell order nor the KDK flag is decoration. At k = K the I02 step reorders with
+/// the lists built at the previous positions, so a resume without the saved cell order diverges
+/// (`order_matters`); a KDK resume rebuilds those lists from the saved state. At k = K + 1 a KDK
+/// step kicks with the saved derivatives (evaluated at the predicted velocities), so a resume
+/// that re-evaluates them at the corrected velocities diverges.
 fn resume_is_bit_identical<S: ForceScheme<f64, 2>>(
     make: impl Fn() -> S + Sync,
     scene: &Scene<f64, 2>,
@@ -72,35 +77,50 @@ fn resume_is_bit_identical<S: ForceScheme<f64, 2>>(
         steps(&mut sim, 2 * K);
         sim.state()
     });
-    let half = two.install(|| {
-        let mut sim = scene.simulation(make(), CONFIG).unwrap();
-        steps(&mut sim, K);
-        sim.state()
-    });
-    assert!(half.cell_order.is_some());
-    let resumed = one.install(|| {
-        let mut sim =
-            Simulation::resume(make(), scene.domain, scene.eos, half.clone(), CONFIG).unwrap();
-        assert_same_bits(&sim.state(), &half);
-        steps(&mut sim, K);
-        sim.state()
-    });
-    assert_same_bits(&resumed, &straight);
-    // The saved cell order matters: without it the reorder at step K is skipped.
-    let unordered = one.install(|| {
-        let state = State {
-            cell_order: None,
-            ..half.clone()
-        };
-        let mut sim = Simulation::resume(make(), scene.domain, scene.eos, state, CONFIG).unwrap();
-        steps(&mut sim, K);
-        sim.state()
-    });
+    let taken = |k: usize| {
+        two.install(|| {
+            let mut sim = scene.simulation(make(), CONFIG).unwrap();
+            steps(&mut sim, k);
+            sim.state()
+        })
+    };
+    let continued = |state: State<f64, 2>, k: usize| {
+        one.install(|| {
+            let mut sim =
+                Simulation::resume(make(), scene.domain, scene.eos, state, CONFIG).unwrap();
+            steps(&mut sim, 2 * K - k);
+            sim.state()
+        })
+    };
+    let kdk = make().integrator() == Integrator::Kdk;
+    for k in [K, K + 1] {
+        let half = taken(k);
+        assert!(half.cell_order.is_some());
+        assert_eq!(half.evaluated, kdk);
+        let resumed = one.install(|| {
+            let sim =
+                Simulation::resume(make(), scene.domain, scene.eos, half.clone(), CONFIG).unwrap();
+            sim.state()
+        });
+        assert_same_bits(&resumed, &half);
+        assert_same_bits(&continued(half, k), &straight);
+    }
+    let unordered = State {
+        cell_order: None,
+        ..taken(K)
+    };
     assert_eq!(
-        unordered.particles.x == straight.particles.x,
+        continued(unordered, K).particles.x == straight.particles.x,
         !order_matters,
         "whether the saved cell order changes the continuation"
     );
+    if kdk {
+        let fresh = State {
+            evaluated: false,
+            ..taken(K + 1)
+        };
+        assert!(continued(fresh, K + 1).particles.v != straight.particles.v);
+    }
 }
 
 #[test]
