@@ -106,7 +106,8 @@ pub struct StepInfo {
 /// - the step count, which schedules the reordering by grid cell (every
 ///   [`RunConfig::sort_every`] steps), and the time, which the end-time clip reads;
 /// - `cell_order`, the permutation that reordering applies: the cell order of the last force
-///   lists, built by the I02 step at x^{n−1}, so not recomputable from the state at t^n.
+///   lists, which the I02 step built at x^{n−1} (not recomputable from the state at t^n; the
+///   KDK step built them at x^n).
 ///
 /// Resuming a state at t^n therefore continues bit for bit as the simulation it was taken from
 /// would have (with any thread count: every phase of the driver is deterministic across thread
@@ -205,15 +206,16 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
     /// the continuation to be that simulation's, bit for bit.
     ///
     /// Validates the scheme, the run parameters and the particles as [`Simulation::new`] does
-    /// (a state outside the box is an [`Error::OutsideDomain`]), and the rest of the state: derivatives as long as the particles
-    /// ([`Error::LengthMismatch`] of [`Quantity::Acceleration`] or [`Quantity::EnergyRate`]) and
-    /// finite ([`Error::InvalidParticle`]), a finite non-negative `time`
-    /// ([`Error::InvalidParameter`] `time`), and `cell_order` a permutation of the particle
-    /// indices ([`Error::InvalidParameter`] `cell_order`). When `evaluated` is set the force lists are rebuilt from the
-    /// saved x and h (those the last KDK evaluation built them from) for the Courant criterion;
-    /// the scheme's workspace is refilled by the next evaluation, so a KDK scheme's
-    /// [`ForceScheme::time_step`] must read only the particles and the lists (the built-in
-    /// schemes do).
+    /// (a state outside the box is an [`Error::OutsideDomain`]), and the rest of the state:
+    /// derivatives as long as the particles ([`Error::LengthMismatch`] of
+    /// [`Quantity::Acceleration`] or [`Quantity::EnergyRate`]) and finite
+    /// ([`Error::InvalidParticle`]), a finite non-negative `time` ([`Error::InvalidParameter`]
+    /// `time`), and `cell_order` a permutation of the particle indices
+    /// ([`Error::InvalidParameter`] `cell_order`). When `evaluated` is set, the force lists are
+    /// rebuilt from the saved x and h (those the last KDK evaluation built them from) for the
+    /// Courant criterion; the scheme's workspace is refilled by the next evaluation, so a KDK
+    /// scheme's [`ForceScheme::time_step`] must read only the particles and the lists (the
+    /// built-in schemes do).
     pub fn resume(
         scheme: S,
         domain: Domain<T, D>,

@@ -20,6 +20,7 @@ pub enum Command {
     ///
     /// Options override the parameter file (--config); the resolved parameters are written to
     /// OUT/params.toml, which `gsph run --config OUT/params.toml` repeats exactly.
+    #[command(allow_negative_numbers = true)]
     Run(RunArgs),
 }
 

@@ -515,6 +515,12 @@ impl Params {
     }
 }
 
+/// A parameter value as it reads in a message: the value, or `unset`.
+fn show<T: fmt::Debug>(v: &Option<T>) -> String {
+    v.as_ref()
+        .map_or_else(|| "unset".to_string(), |x| format!("{x:?}"))
+}
+
 #[allow(
     clippy::neg_cmp_op_on_partial_ord,
     reason = "`!(a > b)` is true for NaN, which must fail the check"
@@ -593,7 +599,7 @@ impl Resolved {
         macro_rules! cmp {
             ($($f:ident),+) => {
                 $(if a.$f != b.$f {
-                    return Some((stringify!($f), format!("{:?}", b.$f), format!("{:?}", a.$f)));
+                    return Some((stringify!($f), show(&b.$f), show(&a.$f)));
                 })+
             };
         }

@@ -56,13 +56,16 @@ fn bits<T: Real>(v: &[T]) -> Vec<u64> {
     v.iter().map(|x| x.to_f64().to_bits()).collect()
 }
 
-/// 2K steps straight (two threads) against K steps, checkpoint, restart (one thread), K more:
-/// the final states agree in every bit, and so do the diagnostics, the snapshots and the series.
-fn restart_is_bit_identical<const D: usize>(scheme: &str, n: usize, name: &str) {
+/// 2K steps straight (two threads) against `split` steps, checkpoint, restart (one thread), the
+/// rest: the final states agree in every bit, and so do the diagnostics, the snapshots and the
+/// series. The runs reorder every 4 steps: a split at 8 resumes with a reorder (the I02 step
+/// needs the saved cell order), a split at 9 between reorders (the KDK step kicks with the saved
+/// derivatives).
+fn restart_is_bit_identical<const D: usize>(scheme: &str, n: usize, split: u64, name: &str) {
     let dim = D;
     const K: u64 = 8;
     let straight = scratch(&format!("{name}-straight"));
-    let split = scratch(&format!("{name}-split"));
+    let dir = scratch(&format!("{name}-split"));
     let with = |out: &Path, steps: u64, threads: usize| Params {
         dim: Some(dim),
         n: Some(n),
@@ -72,17 +75,17 @@ fn restart_is_bit_identical<const D: usize>(scheme: &str, n: usize, name: &str) 
     };
     let a = go(with(&straight, 2 * K, 2), None).unwrap();
     assert_eq!((a.status, a.step), (Status::StepLimit, 2 * K));
-    let b = go(with(&split, K, 2), None).unwrap();
-    assert_eq!((b.status, b.step), (Status::StepLimit, K));
+    let b = go(with(&dir, split, 2), None).unwrap();
+    assert_eq!((b.status, b.step), (Status::StepLimit, split));
     let resumed = Params {
         max_steps: Some(2 * K),
         threads: Some(1),
         ..Params::default()
     };
-    let c = go(resumed, Some(&split)).unwrap();
+    let c = go(resumed, Some(&dir)).unwrap();
     assert_eq!(
         (c.status, c.step, c.steps_run),
-        (Status::StepLimit, 2 * K, K)
+        (Status::StepLimit, 2 * K, 2 * K - split)
     );
     assert_eq!(a.time.to_bits(), c.time.to_bits());
 
@@ -92,7 +95,7 @@ fn restart_is_bit_identical<const D: usize>(scheme: &str, n: usize, name: &str) 
         .in_dim(dim)
         .to_string();
     let x = read_checkpoint::<f64, D>(&straight.join(CHECKPOINT), &canonical);
-    let y = read_checkpoint::<f64, D>(&split.join(CHECKPOINT), &canonical);
+    let y = read_checkpoint::<f64, D>(&dir.join(CHECKPOINT), &canonical);
     let (s, t) = (&x.state, &y.state);
     assert_eq!(s.time.to_bits(), t.time.to_bits());
     assert_eq!((s.step, s.evaluated), (t.step, t.evaluated));
@@ -125,29 +128,32 @@ fn restart_is_bit_identical<const D: usize>(scheme: &str, n: usize, name: &str) 
     );
 
     let file = |dir: &Path, f: &str| std::fs::read(dir.join(f)).unwrap();
-    assert_eq!(file(&straight, DIAGNOSTICS), file(&split, DIAGNOSTICS));
-    assert_eq!(file(&straight, SERIES), file(&split, SERIES));
+    assert_eq!(file(&straight, DIAGNOSTICS), file(&dir, DIAGNOSTICS));
+    assert_eq!(file(&straight, SERIES), file(&dir, SERIES));
     for k in 0..x.record.snapshots.len() {
         for ext in ["vtu", "csv"] {
             let f = format!("{}.{ext}", snapshot::stem(k));
-            assert_eq!(file(&straight, &f), file(&split, &f), "{f}");
+            assert_eq!(file(&straight, &f), file(&dir, &f), "{f}");
         }
     }
 }
 
 #[test]
 fn restart_of_gsph2_is_bit_identical() {
-    restart_is_bit_identical::<1>("gsph2/exact/linear/vanleer", 100, "restart-gsph2");
+    restart_is_bit_identical::<1>("gsph2/exact/linear/vanleer", 100, 8, "restart-gsph2-8");
+    restart_is_bit_identical::<1>("gsph2/exact/linear/vanleer", 100, 9, "restart-gsph2-9");
 }
 
 #[test]
 fn restart_of_standard_sph_is_bit_identical() {
-    restart_is_bit_identical::<1>("sph", 100, "restart-sph");
+    restart_is_bit_identical::<1>("sph", 100, 8, "restart-sph-8");
+    restart_is_bit_identical::<1>("sph", 100, 9, "restart-sph-9");
 }
 
 #[test]
 fn restart_of_a_2d_tube_is_bit_identical() {
-    restart_is_bit_identical::<2>("cw03/hllc", 300, "restart-2d");
+    restart_is_bit_identical::<2>("cw03/hllc", 300, 8, "restart-2d-8");
+    restart_is_bit_identical::<2>("sph/balsara=on", 300, 9, "restart-2d-9");
 }
 
 /// Every point field of a `.vtu` read back with vtkio's reader.
@@ -624,6 +630,10 @@ fn command_line_parses_into_params() {
     let r = p.resolve().unwrap();
     assert_eq!(r.scheme.to_string(), "gsph2/hllc/linear/minmod");
     assert!(Cli::try_parse_from(["gsph", "run", "sod", "--left", "1,2"]).is_err());
+    // A negative value parses and is then refused by name.
+    let cli = Cli::try_parse_from(["gsph", "run", "sod", "--t-end", "-1"]).unwrap();
+    let Command::Run(args) = cli.command;
+    assert_eq!(args.params().resolve().unwrap_err().key, "t_end");
     assert!(Cli::try_parse_from(["gsph", "run", "nowhere"]).is_err());
     for scene in [
         "sod",
