@@ -19,7 +19,7 @@
 //! | `gsph1` | solver / interpolant                   | `eta`, `sigma`                  |
 //! | `gsph2` | solver / interpolant / limiter         | `eta`, `sigma`                  |
 //!
-//! - solver: `exact` (default), `vanleer`, `hllc`, `acoustic` ([`crate::riemann`]);
+//! - solver: `exact` (default), `vanleer`, `hllc`, `acoustic`, `adaptive` ([`crate::riemann`]);
 //! - interpolant: `linear` (default), `cubic`, `point` ([`crate::interpolant`]);
 //! - limiter: `minmod` (default), `mc`, `vanleer`, `unlimited` ([`crate::limiter`]);
 //! - `kernel=m4|wendland-c2|wendland-c4|gaussian` ([`crate::kernel`]; default `m4`);
@@ -70,7 +70,7 @@ use crate::interpolant::{Cubic, DensityInterpolant, Linear, Point};
 use crate::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
 use crate::real::Real;
-use crate::riemann::{Acoustic, Exact, Hllc, RiemannSolver, VanLeer};
+use crate::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 
 /// Scheme family.
@@ -111,6 +111,8 @@ pub enum SolverKind {
     Hllc,
     /// [`Acoustic`].
     Acoustic,
+    /// [`Adaptive`] with its default switching ratio and tolerances.
+    Adaptive,
 }
 
 /// Density interpolant of I02 GSPH ([`crate::interpolant`]).
@@ -339,11 +341,12 @@ kind_tables!(KernelKind, "kernel", "m4, wendland-c2, wendland-c4 or gaussian", [
     WendlandC4 => "wendland-c4",
     Gaussian => "gaussian",
 ]);
-kind_tables!(SolverKind, "Riemann solver", "exact, vanleer, hllc or acoustic", [
+kind_tables!(SolverKind, "Riemann solver", "exact, vanleer, hllc, acoustic or adaptive", [
     Exact => "exact",
     VanLeer => "vanleer",
     Hllc => "hllc",
     Acoustic => "acoustic",
+    Adaptive => "adaptive",
 ]);
 kind_tables!(InterpKind, "density interpolant", "linear, cubic or point", [
     Linear => "linear",
@@ -472,6 +475,7 @@ impl SolverKind {
             SolverKind::VanLeer => RiemannSolver::<f64>::name(&VanLeer::default()),
             SolverKind::Hllc => RiemannSolver::<f64>::name(&Hllc),
             SolverKind::Acoustic => RiemannSolver::<f64>::name(&Acoustic),
+            SolverKind::Adaptive => RiemannSolver::<f64>::name(&Adaptive::default()),
         }
     }
 }
@@ -706,6 +710,10 @@ macro_rules! with_solver {
             }
             SolverKind::Acoustic => {
                 let $s = Acoustic;
+                $body
+            }
+            SolverKind::Adaptive => {
+                let $s = Adaptive::default();
                 $body
             }
         }

@@ -42,7 +42,7 @@ use gsph::density::{HMode, compute_density};
 use gsph::interpolant::Linear;
 use gsph::kernel::{CubicSpline, Gaussian, Kernel};
 use gsph::neighbours::{Neighbours, Reach};
-use gsph::riemann::{Acoustic, Exact, Hllc, RiemannSolver, State, VanLeer};
+use gsph::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, State, VanLeer};
 use gsph::scheme::Ctx;
 use gsph::scheme::gradients::{Gradients, Wanted};
 use gsph::select::{Family, SchemeSpec, SchemeVisitor, SolverKind};
@@ -774,6 +774,10 @@ fn bench_riemann_shear<T: Real, M: Measurement>(
     g.bench_function(format!("acoustic/{}", T::NAME), |b| {
         let (st, gamma) = get();
         b.iter(|| solve_all(Acoustic, st, *gamma))
+    });
+    g.bench_function(format!("adaptive/{}", T::NAME), |b| {
+        let (st, gamma) = get();
+        b.iter(|| solve_all(Adaptive::default(), st, *gamma))
     });
     g.finish();
 }

@@ -1,7 +1,7 @@
 //! Per-call cost of the Riemann solvers over a fixed mixed set of pair states.
 
 use criterion::{Criterion, Throughput};
-use gsph::riemann::{Acoustic, Exact, Hllc, RiemannSolver, State, VanLeer};
+use gsph::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, State, VanLeer};
 use std::hint::black_box;
 
 const GAMMA: f64 = 1.4;
@@ -111,6 +111,12 @@ pub fn benches(c: &mut Criterion) {
     });
     g.bench_function("acoustic_f32", |b| {
         b.iter(|| run(Acoustic, black_box(&set32), GAMMA as f32))
+    });
+    g.bench_function("adaptive_f64", |b| {
+        b.iter(|| run(Adaptive::default(), black_box(&set), GAMMA))
+    });
+    g.bench_function("adaptive_f32", |b| {
+        b.iter(|| run(Adaptive::default(), black_box(&set32), GAMMA as f32))
     });
     g.finish();
     // Mean Newton steps of the exact solver on this set (printed once, for the record).

@@ -2,6 +2,7 @@
 
 use super::{RiemannFailure, RiemannSolver, Star, State};
 use crate::Real;
+use crate::real::poly9;
 
 /// Exact Riemann solver: the root `P*` of the pressure function (Toro 2009, §4.3).
 ///
@@ -57,30 +58,6 @@ const WEAK: f64 = 1.0 / 64.0;
 /// `(1+e)^(1/z) − 1` (9 terms, `|e/z| ≤ 1/32`: truncation below 1e-4 ε for every `z ∈ (0, ½)`)
 /// and for the fourth-order start (whose error bound holds for `ν ≤ 1/32`).
 const SERIES_NU: f64 = 1.0 / 32.0;
-
-/// `c[0] + c[1] x + … + c[8] x⁸`. For `f64` by Estrin's scheme (a shorter dependency chain than
-/// Horner's); for `f32` by Horner's, whose intermediates stay near the coefficients: the powers
-/// `x⁴`, `x⁸` of Estrin's scheme are subnormal in `f32` for `|x| < 2e-5`, and subnormal
-/// arithmetic is slow.
-#[inline(always)]
-fn poly9<T: Real>(x: T, c: &[T; 9]) -> T {
-    if T::eps() > T::c(1e-10) {
-        let mut acc = c[8];
-        for k in (0..8).rev() {
-            acc = acc * x + c[k];
-        }
-        return acc;
-    }
-    let x2 = x * x;
-    let x4 = x2 * x2;
-    let p01 = c[0] + c[1] * x;
-    let p23 = c[2] + c[3] * x;
-    let p45 = c[4] + c[5] * x;
-    let p67 = c[6] + c[7] * x;
-    let p03 = p01 + x2 * p23;
-    let p47 = p45 + x2 * p67;
-    (p03 + x4 * p47) + (x4 * x4) * c[8]
-}
 
 /// Binomial coefficients `C(a, k+1)`, `k = 0..9`, so that `(1+e)^a − 1 = e Σ_k c[k] e^k`. The
 /// prefix products `C(a, k+1) = a Π_{j=1..k} (a − j)/(j + 1)` are formed as a tree (depth 4).
@@ -200,6 +177,27 @@ impl<T: Real> Side<T> {
     }
 }
 
+/// The checks of `super::check_input`, with fewer instructions: positivity by comparisons
+/// (false for NaN), finiteness of all seven inputs at once by a scaled sum (each term is at most
+/// MAX/8, so the sum is infinite or NaN only if an input is).
+#[inline(always)]
+pub(super) fn check_input_fast<T: Real>(
+    l: &State<T>,
+    r: &State<T>,
+    gamma: T,
+) -> Result<(), RiemannFailure> {
+    let (zero, one) = (T::zero(), T::one());
+    let q = T::c(0.125);
+    let positive = (l.rho > zero) & (l.p > zero) & (r.rho > zero) & (r.p > zero) & (gamma > one);
+    let sum = ((q * l.rho + q * l.p) + (q * r.rho + q * r.p))
+        + ((q * l.u.abs() + q * r.u.abs()) + q * gamma);
+    if positive & (sum < T::c(f64::INFINITY)) {
+        Ok(())
+    } else {
+        Err(RiemannFailure::NonPhysicalInput)
+    }
+}
+
 impl Exact {
     /// Solves and also returns the number of Newton steps used (0 for vacuum generation, the
     /// closed forms and a fourth-order start that meets the tolerance).
@@ -211,17 +209,7 @@ impl Exact {
         gamma: T,
     ) -> Result<(Star<T>, u32), RiemannFailure> {
         let (zero, one, half) = (T::zero(), T::one(), T::c(0.5));
-        // The checks of `super::check_input`, with fewer instructions: positivity by comparisons
-        // (false for NaN), finiteness of all seven inputs at once by a scaled sum (each term is
-        // at most MAX/8, so the sum is infinite or NaN only if an input is).
-        let q = T::c(0.125);
-        let positive =
-            (l.rho > zero) & (l.p > zero) & (r.rho > zero) & (r.p > zero) & (gamma > one);
-        let sum = ((q * l.rho + q * l.p) + (q * r.rho + q * r.p))
-            + ((q * l.u.abs() + q * r.u.abs()) + q * gamma);
-        if !(positive & (sum < T::c(f64::INFINITY))) {
-            return Err(RiemannFailure::NonPhysicalInput);
-        }
+        check_input_fast(l, r, gamma)?;
         let gm1 = gamma - one;
         let z = gm1 / (gamma + gamma);
         let two_gm1 = (one + one) / gm1;

@@ -14,6 +14,7 @@
 //! | solver | method | cost (see bench) |
 //! |---|---|---|
 //! | [`Exact`] | Newton on `f_L(P) + f_R(P) + Δu = 0`, Toro ch. 4, tol 1e-10 | weak waves: closed form or a fourth-order start, 0–2 Newton steps, series instead of `powf` for `|P/P_K − 1| ≤ 1/64`; strong waves: `powf` per rarefaction evaluation |
+//! | [`Adaptive`] | Toro §9.5.1 with a wave-strength test: the linearised (PVRS) answer where `|P_pv − P_K| ≤ 0.1 P_K` on both sides, [`Exact`] otherwise | weak waves: 2 `sqrt`, 1 division; otherwise that of [`Exact`] |
 //! | [`VanLeer`] | two-shock, Lagrangian Newton (van Leer 1979; I02), ≤ 6 steps, tol 1e-6 | `sqrt` only |
 //! | [`Hllc`] | HLLC contact speed and star pressure, PVRS wave speeds (Toro §10.5.2) | `sqrt` only |
 //! | [`Acoustic`] | linearised, impedance-weighted PVRS | 2 `sqrt`, 1 division |
@@ -59,12 +60,14 @@
 //! generated vacuum) for shock-tube reference profiles.
 
 mod acoustic;
+mod adaptive;
 mod exact;
 mod hllc;
 mod sample;
 mod van_leer;
 
 pub use acoustic::Acoustic;
+pub use adaptive::Adaptive;
 pub use exact::Exact;
 pub use hllc::Hllc;
 pub use sample::ExactSolution;

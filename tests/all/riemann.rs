@@ -313,10 +313,12 @@ fn uniform_state_returns_itself() {
     uniform_returns_itself::<f64, _>(VanLeer::default());
     uniform_returns_itself::<f64, _>(Hllc);
     uniform_returns_itself::<f64, _>(Acoustic);
+    uniform_returns_itself::<f64, _>(Adaptive::default());
     uniform_returns_itself::<f32, _>(Exact::default());
     uniform_returns_itself::<f32, _>(VanLeer::default());
     uniform_returns_itself::<f32, _>(Hllc);
     uniform_returns_itself::<f32, _>(Acoustic);
+    uniform_returns_itself::<f32, _>(Adaptive::default());
 }
 
 /// Swapping the sides and negating velocities gives the same P* and −u*, bit for bit.
@@ -345,6 +347,7 @@ fn mirror_symmetry_is_exact_for_every_solver() {
             && mirror_prop(VanLeer::default(), &pair)
             && mirror_prop(Hllc, &pair)
             && mirror_prop(Acoustic, &pair)
+            && mirror_prop(Adaptive::default(), &pair)
     }
     qc(5000).quickcheck(prop as fn(Pair) -> bool);
 }
@@ -730,6 +733,7 @@ fn bad_input_is_rejected_by_every_solver() {
     check(VanLeer::default());
     check(Hllc);
     check(Acoustic);
+    check(Adaptive::default());
     assert!(ExactSolution::new(st(0.0, 0.0, 1.0), st(1.0, 0.0, 1.0), G14).is_err());
     assert!(!RiemannFailure::NonPhysicalInput.to_string().is_empty());
 }
@@ -1218,4 +1222,176 @@ fn vacuum_profile_has_empty_gap() {
     assert!(sol.sample(front_r + 1e-6).rho < 1e-10 && sol.sample(front_r + 1e-6).rho > 0.0);
     assert_eq!(sol.sample(lh - 1e-9), l);
     assert_eq!(sol.sample(rh + 1e-9), r);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The adaptive solver.
+
+/// A pair around the PVRS branch of [`Adaptive`] (default `w = 0.1`): `P_R/P_L` within a
+/// factor 1.25 either way, densities log-uniform over 6 decades each (contacts),
+/// `u_R − u_L` within `±0.25 (P_L/C_L + P_R/C_R)` (linearised strengths up to ~0.25), a common
+/// drift of up to ±2c_L, γ ∈ [1.05, 3].
+#[derive(Clone, Debug)]
+struct NearPair {
+    l: State<f64>,
+    r: State<f64>,
+    gamma: f64,
+}
+
+impl Arbitrary for NearPair {
+    fn arbitrary(g: &mut Gen) -> Self {
+        let gamma = 1.05 + 1.95 * unit(g);
+        let pl = log_uniform(g, -3.0, 3.0);
+        let pr = pl * 1.25f64.powf(2.0 * unit(g) - 1.0);
+        let rl = log_uniform(g, -3.0, 3.0);
+        let rr = log_uniform(g, -3.0, 3.0);
+        let (il, ir) = (1.0 / (gamma * pl * rl).sqrt(), 1.0 / (gamma * pr * rr).sqrt());
+        let drift = (gamma * pl / rl).sqrt() * (4.0 * unit(g) - 2.0);
+        let du = 0.5 * (unit(g) - 0.5) * (pl * il + pr * ir);
+        NearPair {
+            l: st(rl, drift, pl),
+            r: st(rr, drift + du, pr),
+            gamma,
+        }
+    }
+}
+
+/// [`Adaptive`] answers by its PVRS branch exactly as [`Acoustic`] (the same formulas; the floor
+/// of `Acoustic` is inactive there since `P_pv ≥ P_min > 0`) and everywhere else exactly as
+/// [`Exact`], errors included: bit for bit, on weak, near-branch and general pairs, f64 and f32.
+fn adaptive_is_pvrs_or_exact(l: &State<f64>, r: &State<f64>, g: f64) -> bool {
+    fn one<T: Real>(l: &State<T>, r: &State<T>, g: T) -> bool {
+        let a = Adaptive::default();
+        let got = a.solve(l, r, g);
+        if a.uses_pvrs(l, r, g) {
+            got == Acoustic.solve(l, r, g)
+        } else {
+            got == Exact::default().solve(l, r, g)
+        }
+    }
+    one(l, r, g) && one(&to32(l), &to32(r), g as f32)
+}
+
+#[test]
+fn adaptive_is_pvrs_or_exact_bit_for_bit() {
+    fn general(p: Pair) -> bool {
+        adaptive_is_pvrs_or_exact(&p.l, &p.r, p.gamma)
+    }
+    fn near(p: NearPair) -> bool {
+        adaptive_is_pvrs_or_exact(&p.l, &p.r, p.gamma)
+    }
+    fn weak(p: WeakPair) -> bool {
+        adaptive_is_pvrs_or_exact(&p.l, &p.r, p.gamma)
+    }
+    qc(5000).quickcheck(general as fn(Pair) -> bool);
+    qc(5000).quickcheck(near as fn(NearPair) -> bool);
+    qc(5000).quickcheck(weak as fn(WeakPair) -> bool);
+    // Both branches occur on the near-branch pairs, and the rule is that of the documentation.
+    let mut g = Gen::new(100);
+    let (mut pvrs, mut exact) = (0, 0);
+    for _ in 0..20000 {
+        let NearPair { l, r, gamma } = NearPair::arbitrary(&mut g);
+        let ac = Acoustic.solve(&l, &r, gamma).unwrap().p;
+        let rule = (ac - l.p).abs() <= 0.1 * l.p && (ac - r.p).abs() <= 0.1 * r.p;
+        assert_eq!(Adaptive::default().uses_pvrs(&l, &r, gamma), rule, "{l:?} {r:?}");
+        if rule {
+            pvrs += 1;
+        } else {
+            exact += 1;
+        }
+    }
+    assert!(pvrs > 2000 && exact > 2000, "pvrs {pvrs}, exact {exact}");
+    // w = 0 leaves only P_pv = P_L = P_R to PVRS.
+    let never = Adaptive {
+        weak: 0.0,
+        ..Adaptive::default()
+    };
+    let (l, r) = (st(1.0, 0.0, 1.0), st(1.0, 0.0, 1.0 + 1e-9));
+    assert!(Adaptive::default().uses_pvrs(&l, &r, G14));
+    assert!(!never.uses_pvrs(&l, &r, G14));
+    assert_eq!(never.solve(&l, &r, G14), Exact::default().solve(&l, &r, G14));
+}
+
+#[test]
+fn adaptive_matches_exact_on_toro_tests() {
+    // None of Toro's five tests is weak (pressure ratios 10 to 10⁵, or P_pv < 0 in the 123
+    // problem): the adaptive answer is the exact one, bit for bit, and so has its published
+    // digits.
+    for (k, (name, l, r, p, dp, u, du, _, _)) in toro().into_iter().enumerate() {
+        let tube = gsph::scene::ShockTube::toro(k + 1).unwrap();
+        assert_eq!((tube.left(), tube.right()), (l, r), "{name}");
+        let a = Adaptive::default();
+        assert!(!a.uses_pvrs(&l, &r, G14), "{name}");
+        let s = a.solve(&l, &r, G14).unwrap();
+        assert_eq!(s, Exact::default().solve(&l, &r, G14).unwrap(), "{name}");
+        assert!(rounds_to(s.p, p, dp) && rounds_to(s.u, u, du), "{name}: {s:?}");
+    }
+}
+
+/// The bound of [`Adaptive`]'s documentation on its PVRS branch, with the exact star state
+/// `(p, u)`: `0 ≤ P* − P_pv ≤ B` and `|u* − u_pv| ≤ max(I_L, I_R)(P* − P_pv)`, up to the exact
+/// solver's tolerance (5e-11 relative in `P*`, so `(I_L + I_R) 1e-10 P*` in `u*`) and round-off
+/// (1e-13 of the velocity scale `|u_L| + |u_R| + P_max (I_L + I_R)`).
+fn pvrs_error_within_bound(l: &State<f64>, r: &State<f64>, g: f64) -> Option<(f64, f64)> {
+    let a = Adaptive::default();
+    if !a.uses_pvrs(l, r, g) {
+        return None;
+    }
+    let pv = a.solve(l, r, g).unwrap();
+    let ex = Exact::default().solve(l, r, g).unwrap();
+    let (tau, z) = ((g + 1.0) / (2.0 * g), (g - 1.0) / (2.0 * g));
+    let (il, ir) = (1.0 / (g * l.p * l.rho).sqrt(), 1.0 / (g * r.p * r.rho).sqrt());
+    let w = a.weak;
+    let sq = |x: f64| x * x;
+    let b = 0.5 * tau * (1.0 - w).powf(z - 2.0)
+        * (il * sq(ex.p - l.p) / l.p + ir * sq(ex.p - r.p) / r.p)
+        / (il + ir);
+    let dp = ex.p - pv.p;
+    let slack_p = 1e-10 * ex.p;
+    let uscale = l.u.abs() + r.u.abs() + l.p.max(r.p) * (il + ir);
+    let slack_u = (il + ir) * 1e-10 * ex.p + 1e-13 * uscale;
+    let ok_p = -slack_p <= dp && dp <= b + slack_p;
+    let ok_u = (ex.u - pv.u).abs() <= il.max(ir) * dp.max(0.0) + slack_u;
+    assert!(
+        ok_p && ok_u,
+        "{l:?} {r:?} γ {g}: P* {} P_pv {} B {b:e}; u* {} u_pv {}",
+        ex.p,
+        pv.p,
+        ex.u,
+        pv.u
+    );
+    let eps = strength(l, r, ex.p);
+    Some((dp / ex.p, dp / (ex.p * eps * eps)))
+}
+
+#[test]
+fn adaptive_pvrs_error_within_its_bound() {
+    fn near(p: NearPair) -> TestResult {
+        match pvrs_error_within_bound(&p.l, &p.r, p.gamma) {
+            Some(_) => TestResult::passed(),
+            None => TestResult::discard(),
+        }
+    }
+    fn weak(p: WeakPair) -> TestResult {
+        match pvrs_error_within_bound(&p.l, &p.r, p.gamma) {
+            Some(_) => TestResult::passed(),
+            None => TestResult::discard(),
+        }
+    }
+    qc(5000).quickcheck(near as fn(NearPair) -> TestResult);
+    qc(5000).quickcheck(weak as fn(WeakPair) -> TestResult);
+    // The worst relative P* error (5e-3) and P* error / ε² (0.57) of the documentation, over a
+    // fixed sweep of near-branch pairs.
+    let mut g = Gen::new(100);
+    let (mut rel, mut coef) = (0.0f64, 0.0f64);
+    for _ in 0..200_000 {
+        let NearPair { l, r, gamma } = NearPair::arbitrary(&mut g);
+        if let Some((e, k)) = pvrs_error_within_bound(&l, &r, gamma) {
+            rel = rel.max(e);
+            coef = coef.max(k);
+        }
+    }
+    eprintln!("PVRS branch: worst relative P* error {rel:.3e}, worst error / eps^2 {coef:.3}");
+    assert!((4.5e-3..5.5e-3).contains(&rel), "worst relative P* error {rel}");
+    assert!((0.55..0.6).contains(&coef), "worst P* error / eps^2 {coef}");
 }

@@ -110,7 +110,7 @@ fn display_parse_round_trip_quickcheck() {
 #[test]
 fn display_parse_round_trip_every_combination() {
     let specs = all_specs();
-    assert_eq!(specs.len(), 6 * (4 * (4 + 4) + 5 * 4 * 3 * 2 - 4));
+    assert_eq!(specs.len(), 6 * (4 * (4 + 5) + 5 * 5 * 3 * 2 - 5));
     for spec in specs {
         let text = spec.to_string();
         assert_eq!(text.parse::<SchemeSpec>(), Ok(spec), "{text}");
@@ -238,9 +238,9 @@ fn errors_name_what_is_wrong() {
             UnknownValue {
                 what: "Riemann solver",
                 found: "roe".into(),
-                expected: "exact, vanleer, hllc or acoustic",
+                expected: "exact, vanleer, hllc, acoustic or adaptive",
             },
-            "unknown Riemann solver 'roe' (expected exact, vanleer, hllc or acoustic)",
+            "unknown Riemann solver 'roe' (expected exact, vanleer, hllc, acoustic or adaptive)",
         ),
         (
             "gsph2/exact/quintic",

@@ -171,3 +171,29 @@ fn minmod_gives_the_lowest_sod_error_of_the_limiters() {
         );
     }
 }
+
+/// gsph2 with the adaptive solver gives the exact solver's L1(ρ) to 1 % (issue 13's criterion)
+/// at every resolution: its PVRS branch answers only pairs with `P_max/P_min < 2`, and its error
+/// there is second order in the wave strength, small against the discretisation error.
+#[test]
+fn adaptive_solver_sod_l1_matches_exact() {
+    let results: Vec<[f64; 2]> = std::thread::scope(|s| {
+        let handles: Vec<_> = N
+            .iter()
+            .map(|&n| {
+                s.spawn(move || {
+                    [
+                        l1("gsph2/exact/linear/minmod", n),
+                        l1("gsph2/adaptive/linear/minmod", n),
+                    ]
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (n, [exact, adaptive]) in N.iter().zip(&results) {
+        let rel = (adaptive / exact - 1.0).abs();
+        eprintln!("N = {n}: L1 exact {exact:.5e}, adaptive {adaptive:.5e}, relative {rel:.2e}");
+        assert!(rel < 1e-2, "N = {n}: L1 exact {exact:e}, adaptive {adaptive:e}");
+    }
+}
