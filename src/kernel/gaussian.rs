@@ -1,7 +1,8 @@
 //! Truncated Gaussian kernel (Inutsuka 2002).
 
-use super::Kernel;
+use super::{Kernel, pow_d};
 use crate::Real;
+use crate::real::poly9;
 use std::f64::consts::{FRAC_1_PI, FRAC_2_SQRT_PI};
 
 /// Gaussian kernel, the kernel of Inutsuka (2002) Godunov SPH:
@@ -26,6 +27,13 @@ use std::f64::consts::{FRAC_1_PI, FRAC_2_SQRT_PI};
 /// (verified by quadrature in the tests). W also jumps from σ_D e^{−9}/h^D ≈ 1.2e-4 of its
 /// peak to 0 at q = 3; the derivative there is not that of the truncated function.
 /// The shape does not depend on the dimension (`dim` is ignored by `f`/`df`).
+///
+/// **One `exp` per pair.** [`Kernel::dw_dr_pair_inv_h`] takes the second exponential from the
+/// first, `exp(−q_j²) = exp(−q_i²) exp(d)`, `d = q_i² − q_j²`, by the Taylor polynomial of
+/// degree 8 of `exp(d)` when `|d| ≤ 1/16` (truncation below `(1/16)⁹/9! · e^(1/16) < 4.3e-17`,
+/// under half an f64 ulp), and by a second `exp` otherwise. With `h_i = h_j` (`d = 0`) both values
+/// are those of [`Kernel::dw_dr_inv_h`] bit for bit; otherwise they differ from it by round-off
+/// (a few ulp: the rounding of the product and the polynomial, against that of `exp`).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Gaussian;
 
@@ -65,6 +73,28 @@ impl<T: Real> Kernel<T> for Gaussian {
         }
     }
     #[inline]
+    fn dw_dr_pair_inv_h<const D: usize>(&self, r: T, hinv_i: T, hinv_j: T) -> (T, T) {
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let three = T::c(3.0);
+        let (qi, qj) = (r * hinv_i, r * hinv_j);
+        let (qi2, qj2) = (qi * qi, qj * qj);
+        let ei = if qi < three { (-qi2).exp() } else { T::zero() };
+        let d = qi2 - qj2;
+        let ej = if !(qj < three) {
+            T::zero()
+        } else if qi < three && d.abs() <= T::c(1.0 / 16.0) {
+            ei * poly9(d, &EXP_TAYLOR.map(T::c))
+        } else {
+            (-qj2).exp()
+        };
+        // The expressions of `dw_dr_inv_h` with `df` = −2 q exp(−q²).
+        let s: T = self.sigma(D);
+        (
+            s * pow_d::<T, D>(hinv_i) * hinv_i * (T::c(-2.0) * qi * ei),
+            s * pow_d::<T, D>(hinv_j) * hinv_j * (T::c(-2.0) * qj * ej),
+        )
+    }
+    #[inline]
     fn f_df(&self, q: T, _dim: usize) -> (T, T) {
         if q < T::c(3.0) {
             let e = (-q * q).exp();
@@ -74,3 +104,16 @@ impl<T: Real> Kernel<T> for Gaussian {
         }
     }
 }
+
+/// `1/k!`, `k = 0..=8`: the Taylor polynomial of `exp` of degree 8.
+const EXP_TAYLOR: [f64; 9] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+];

@@ -97,6 +97,17 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
         self.sigma(D) * pow_d::<T, D>(hinv) * hinv * self.df(r * hinv, D)
     }
 
+    /// `(∂W/∂r(r, h_i), ∂W/∂r(r, h_j))` from `1/h_i`, `1/h_j` at one separation, what a
+    /// symmetrised pair force needs. Default: both by [`Kernel::dw_dr_inv_h`]; kernels that can
+    /// derive one value from the other override it.
+    #[inline]
+    fn dw_dr_pair_inv_h<const D: usize>(&self, r: T, hinv_i: T, hinv_j: T) -> (T, T) {
+        (
+            self.dw_dr_inv_h::<D>(r, hinv_i),
+            self.dw_dr_inv_h::<D>(r, hinv_j),
+        )
+    }
+
     /// (W, ∂W/∂r) together.
     #[inline]
     fn w_dw_dr<const D: usize>(&self, r: T, h: T) -> (T, T) {

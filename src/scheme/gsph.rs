@@ -389,8 +389,7 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         if r <= T::zero() {
             return Ok(None);
         }
-        let dwi = self.kernel.dw_dr_inv_h::<D>(r, a.inv_h);
-        let dwj = self.kernel.dw_dr_inv_h::<D>(r, b.inv_h);
+        let (dwi, dwj) = self.kernel.dw_dr_pair_inv_h::<D>(r, a.inv_h, b.inv_h);
         if dwi == T::zero() && dwj == T::zero() {
             return Ok(None);
         }

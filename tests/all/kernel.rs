@@ -512,3 +512,67 @@ fn f32_agrees_with_f64() {
     }
     all_kernels_dims!(run);
 }
+
+// ----------------------------------------------------------------------------------------------
+// the pair derivative
+
+/// `dw_dr_pair_inv_h(r, 1/h_i, 1/h_j)` against two `dw_dr_inv_h` calls: bit for bit when
+/// `h_i = h_j` (every kernel) and for every kernel but the Gaussian (the default method); for the
+/// Gaussian with `h_i ≠ h_j` within 8 ε relative to the derivative's magnitude: the polynomial
+/// for `exp(q_i² − q_j²)` (truncation below ε/2), the product with `exp(−q_i²)` and the two
+/// `exp` calls it replaces each round by at most ~1 ulp. `h_j/h_i` is within ±10 % half the
+/// time (the series branch) and anywhere in [0.1, 10] otherwise; `q_i` covers the support and
+/// beyond.
+fn pair_prop<K: Kernel<f64> + Default, const D: usize>(hs: u32, qa: u32, ra: u32) -> TestResult {
+    let k = K::default();
+    let h_i = h_of(hs);
+    let h_j = if ra % 2 == 0 {
+        h_i * (1.0 + 0.2 * (unit(ra) - 0.5))
+    } else {
+        h_of(ra)
+    };
+    let r = q_of(&k, qa) * h_i;
+    let (hi, hj) = (1.0 / h_i, 1.0 / h_j);
+    let (a, b) = k.dw_dr_pair_inv_h::<D>(r, hi, hj);
+    let (ea, eb) = (k.dw_dr_inv_h::<D>(r, hi), k.dw_dr_inv_h::<D>(r, hj));
+    let same = k.dw_dr_pair_inv_h::<D>(r, hi, hi);
+    if same != (ea, ea) || a != ea {
+        return TestResult::failed();
+    }
+    let gaussian = k.name() == "gaussian";
+    let tol = if gaussian {
+        8.0 * f64::EPSILON * eb.abs()
+    } else {
+        0.0
+    };
+    TestResult::from_bool((b - eb).abs() <= tol)
+}
+
+#[test]
+fn pair_derivative_matches_two_single_derivatives() {
+    fn run<K: Kernel<f64> + Default, const D: usize>() {
+        qc().quickcheck(pair_prop::<K, D> as fn(u32, u32, u32) -> TestResult);
+    }
+    all_kernels_dims!(run);
+}
+
+/// The same for the Gaussian in f32 (the polynomial by Horner's scheme there), over a grid of
+/// q_i ∈ [0, 3.6] and h_j/h_i ∈ [0.9, 1.1]: within 8 ε_f32 of two single derivatives.
+#[test]
+fn gaussian_pair_derivative_f32() {
+    let k = Gaussian;
+    for a in 0..=360 {
+        for b in 0..=40 {
+            let (h_i, h_j) = (0.7f32, 0.7 * (0.9 + 0.005 * b as f32));
+            let r = 0.01 * a as f32 * h_i;
+            let (hi, hj) = (1.0 / h_i, 1.0 / h_j);
+            let (x, y) = k.dw_dr_pair_inv_h::<2>(r, hi, hj);
+            let (ex, ey) = (k.dw_dr_inv_h::<2>(r, hi), k.dw_dr_inv_h::<2>(r, hj));
+            assert_eq!(x, ex, "r {r} h_j {h_j}");
+            assert!(
+                (y - ey).abs() <= 8.0 * f32::EPSILON * ey.abs(),
+                "r {r} h_j {h_j}: {y} vs {ey}"
+            );
+        }
+    }
+}
