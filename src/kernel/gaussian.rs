@@ -80,12 +80,14 @@ impl<T: Real> Kernel<T> for Gaussian {
         let (qi2, qj2) = (qi * qi, qj * qj);
         let ei = if qi < three { (-qi2).exp() } else { T::zero() };
         let d = qi2 - qj2;
-        let ej = if !(qj < three) {
-            T::zero()
-        } else if qi < three && d.abs() <= T::c(1.0 / 16.0) {
-            ei * poly9(d, &EXP_TAYLOR.map(T::c))
+        let ej = if qj < three {
+            if qi < three && d.abs() <= T::c(1.0 / 16.0) {
+                ei * poly9(d, &EXP_TAYLOR.map(T::c))
+            } else {
+                (-qj2).exp()
+            }
         } else {
-            (-qj2).exp()
+            T::zero()
         };
         // The expressions of `dw_dr_inv_h` with `df` = −2 q exp(−q²).
         let s: T = self.sigma(D);

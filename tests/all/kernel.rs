@@ -526,7 +526,7 @@ fn f32_agrees_with_f64() {
 fn pair_prop<K: Kernel<f64> + Default, const D: usize>(hs: u32, qa: u32, ra: u32) -> TestResult {
     let k = K::default();
     let h_i = h_of(hs);
-    let h_j = if ra % 2 == 0 {
+    let h_j = if ra.is_multiple_of(2) {
         h_i * (1.0 + 0.2 * (unit(ra) - 0.5))
     } else {
         h_of(ra)

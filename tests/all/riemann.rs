@@ -1245,7 +1245,10 @@ impl Arbitrary for NearPair {
         let pr = pl * 1.25f64.powf(2.0 * unit(g) - 1.0);
         let rl = log_uniform(g, -3.0, 3.0);
         let rr = log_uniform(g, -3.0, 3.0);
-        let (il, ir) = (1.0 / (gamma * pl * rl).sqrt(), 1.0 / (gamma * pr * rr).sqrt());
+        let (il, ir) = (
+            1.0 / (gamma * pl * rl).sqrt(),
+            1.0 / (gamma * pr * rr).sqrt(),
+        );
         let drift = (gamma * pl / rl).sqrt() * (4.0 * unit(g) - 2.0);
         let du = 0.5 * (unit(g) - 0.5) * (pl * il + pr * ir);
         NearPair {
@@ -1293,7 +1296,11 @@ fn adaptive_is_pvrs_or_exact_bit_for_bit() {
         let NearPair { l, r, gamma } = NearPair::arbitrary(&mut g);
         let ac = Acoustic.solve(&l, &r, gamma).unwrap().p;
         let rule = (ac - l.p).abs() <= 0.1 * l.p && (ac - r.p).abs() <= 0.1 * r.p;
-        assert_eq!(Adaptive::default().uses_pvrs(&l, &r, gamma), rule, "{l:?} {r:?}");
+        assert_eq!(
+            Adaptive::default().uses_pvrs(&l, &r, gamma),
+            rule,
+            "{l:?} {r:?}"
+        );
         if rule {
             pvrs += 1;
         } else {
@@ -1309,7 +1316,10 @@ fn adaptive_is_pvrs_or_exact_bit_for_bit() {
     let (l, r) = (st(1.0, 0.0, 1.0), st(1.0, 0.0, 1.0 + 1e-9));
     assert!(Adaptive::default().uses_pvrs(&l, &r, G14));
     assert!(!never.uses_pvrs(&l, &r, G14));
-    assert_eq!(never.solve(&l, &r, G14), Exact::default().solve(&l, &r, G14));
+    assert_eq!(
+        never.solve(&l, &r, G14),
+        Exact::default().solve(&l, &r, G14)
+    );
 }
 
 #[test]
@@ -1324,7 +1334,10 @@ fn adaptive_matches_exact_on_toro_tests() {
         assert!(!a.uses_pvrs(&l, &r, G14), "{name}");
         let s = a.solve(&l, &r, G14).unwrap();
         assert_eq!(s, Exact::default().solve(&l, &r, G14).unwrap(), "{name}");
-        assert!(rounds_to(s.p, p, dp) && rounds_to(s.u, u, du), "{name}: {s:?}");
+        assert!(
+            rounds_to(s.p, p, dp) && rounds_to(s.u, u, du),
+            "{name}: {s:?}"
+        );
     }
 }
 
@@ -1340,10 +1353,15 @@ fn pvrs_error_within_bound(l: &State<f64>, r: &State<f64>, g: f64) -> Option<(f6
     let pv = a.solve(l, r, g).unwrap();
     let ex = Exact::default().solve(l, r, g).unwrap();
     let (tau, z) = ((g + 1.0) / (2.0 * g), (g - 1.0) / (2.0 * g));
-    let (il, ir) = (1.0 / (g * l.p * l.rho).sqrt(), 1.0 / (g * r.p * r.rho).sqrt());
+    let (il, ir) = (
+        1.0 / (g * l.p * l.rho).sqrt(),
+        1.0 / (g * r.p * r.rho).sqrt(),
+    );
     let w = a.weak;
     let sq = |x: f64| x * x;
-    let b = 0.5 * tau * (1.0 - w).powf(z - 2.0)
+    let b = 0.5
+        * tau
+        * (1.0 - w).powf(z - 2.0)
         * (il * sq(ex.p - l.p) / l.p + ir * sq(ex.p - r.p) / r.p)
         / (il + ir);
     let dp = ex.p - pv.p;
@@ -1392,6 +1410,9 @@ fn adaptive_pvrs_error_within_its_bound() {
         }
     }
     eprintln!("PVRS branch: worst relative P* error {rel:.3e}, worst error / eps^2 {coef:.3}");
-    assert!((4.5e-3..5.5e-3).contains(&rel), "worst relative P* error {rel}");
+    assert!(
+        (4.5e-3..5.5e-3).contains(&rel),
+        "worst relative P* error {rel}"
+    );
     assert!((0.55..0.6).contains(&coef), "worst P* error / eps^2 {coef}");
 }

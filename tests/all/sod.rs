@@ -194,6 +194,9 @@ fn adaptive_solver_sod_l1_matches_exact() {
     for (n, [exact, adaptive]) in N.iter().zip(&results) {
         let rel = (adaptive / exact - 1.0).abs();
         eprintln!("N = {n}: L1 exact {exact:.5e}, adaptive {adaptive:.5e}, relative {rel:.2e}");
-        assert!(rel < 1e-2, "N = {n}: L1 exact {exact:e}, adaptive {adaptive:e}");
+        assert!(
+            rel < 1e-2,
+            "N = {n}: L1 exact {exact:e}, adaptive {adaptive:e}"
+        );
     }
 }
