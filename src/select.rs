@@ -19,7 +19,7 @@
 //! | `gsph1` | solver / interpolant                   | `eta`, `sigma`                  |
 //! | `gsph2` | solver / interpolant / limiter         | `eta`, `sigma`                  |
 //!
-//! - solver: `exact` (default), `vanleer`, `hllc`, `acoustic` ([`crate::riemann`]);
+//! - solver: `exact` (default), `vanleer`, `hllc`, `acoustic`, `adaptive` ([`crate::riemann`]);
 //! - interpolant: `linear` (default), `cubic`, `point` ([`crate::interpolant`]);
 //! - limiter: `minmod` (default), `mc`, `vanleer`, `unlimited` ([`crate::limiter`]);
 //! - `kernel=m4|wendland-c2|wendland-c4|gaussian` ([`crate::kernel`]; default `m4`);
@@ -73,8 +73,8 @@ use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
 use crate::error::Error;
 use crate::integrate::{DynSimulation, RunConfig, Simulation};
 use crate::real::Real;
+use crate::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scene::Scene;
-use crate::riemann::{Acoustic, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 
 /// Scheme family.
@@ -115,6 +115,8 @@ pub enum SolverKind {
     Hllc,
     /// [`Acoustic`].
     Acoustic,
+    /// [`Adaptive`] with its default switching ratio and tolerances.
+    Adaptive,
 }
 
 /// Density interpolant of I02 GSPH ([`crate::interpolant`]).
@@ -344,11 +346,12 @@ kind_tables!(KernelKind, "kernel", "m4, wendland-c2, wendland-c4 or gaussian", [
     WendlandC4 => "wendland-c4",
     Gaussian => "gaussian",
 ]);
-kind_tables!(SolverKind, "Riemann solver", "exact, vanleer, hllc or acoustic", [
+kind_tables!(SolverKind, "Riemann solver", "exact, vanleer, hllc, acoustic or adaptive", [
     Exact => "exact",
     VanLeer => "vanleer",
     Hllc => "hllc",
     Acoustic => "acoustic",
+    Adaptive => "adaptive",
 ]);
 kind_tables!(InterpKind, "density interpolant", "linear, cubic or point", [
     Linear => "linear",
@@ -477,6 +480,7 @@ impl SolverKind {
             SolverKind::VanLeer => RiemannSolver::<f64>::name(&VanLeer::default()),
             SolverKind::Hllc => RiemannSolver::<f64>::name(&Hllc),
             SolverKind::Acoustic => RiemannSolver::<f64>::name(&Acoustic),
+            SolverKind::Adaptive => RiemannSolver::<f64>::name(&Adaptive::default()),
         }
     }
 }
@@ -711,6 +715,10 @@ macro_rules! with_solver {
             }
             SolverKind::Acoustic => {
                 let $s = Acoustic;
+                $body
+            }
+            SolverKind::Adaptive => {
+                let $s = Adaptive::default();
                 $body
             }
         }
