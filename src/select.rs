@@ -67,11 +67,11 @@ use std::any::Any;
 use std::fmt;
 use std::str::FromStr;
 
+use crate::error::Error;
+use crate::integrate::{DynSimulation, RunConfig, Simulation};
 use crate::interpolant::{Cubic, DensityInterpolant, Linear, Point};
 use crate::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
-use crate::error::Error;
-use crate::integrate::{DynSimulation, RunConfig, Simulation};
 use crate::real::Real;
 use crate::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scene::Scene;

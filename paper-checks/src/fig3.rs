@@ -80,7 +80,14 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         .collect::<Result<Vec<_>>>()?;
     if let Some(dir) = out {
         output::write_mode(&setup, &runs, dir, "fig3")?;
-        output::write_maps(&setup, &runs[..2], &SNAPSHOTS, output::Field::Density, dir, "fig3")?;
+        output::write_maps(
+            &setup,
+            &runs[..2],
+            &SNAPSHOTS,
+            output::Field::Density,
+            dir,
+            "fig3",
+        )?;
     }
     Ok(rows(&setup, &runs))
 }
@@ -205,7 +212,14 @@ pub fn check_pressure(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         .map(|s| run_scheme(s, columns))
         .collect::<Result<Vec<_>>>()?;
     if let Some(dir) = out {
-        output::write_maps(&setup, &runs, &[1.0, 2.0], output::Field::Pressure, dir, "fig4")?;
+        output::write_maps(
+            &setup,
+            &runs,
+            &[1.0, 2.0],
+            output::Field::Pressure,
+            dir,
+            "fig4",
+        )?;
     }
     Ok(pressure_rows(&setup, &runs[0], &runs[1]))
 }

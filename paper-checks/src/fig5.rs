@@ -40,7 +40,14 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         .collect::<Result<Vec<_>>>()?;
     if let Some(dir) = out {
         output::write_mode(&setup, &runs, dir, "fig5")?;
-        output::write_maps(&setup, &runs, &SNAPSHOTS, output::Field::Density, dir, "fig5")?;
+        output::write_maps(
+            &setup,
+            &runs,
+            &SNAPSHOTS,
+            output::Field::Density,
+            dir,
+            "fig5",
+        )?;
     }
     Ok(rows(&setup, &runs))
 }

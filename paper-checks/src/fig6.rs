@@ -44,7 +44,14 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
     if let Some(dir) = out {
         let runs = [diag.clone(), aligned.clone()];
         output::write_mode(&setup, &runs, dir, "fig6")?;
-        output::write_maps(&setup, &runs[..1], &fig3::SNAPSHOTS, output::Field::Density, dir, "fig6")?;
+        output::write_maps(
+            &setup,
+            &runs[..1],
+            &fig3::SNAPSHOTS,
+            output::Field::Density,
+            dir,
+            "fig6",
+        )?;
     }
     let theory = theory_rate(&setup);
     let mut rows = Vec::new();

@@ -52,7 +52,9 @@ Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run
         nx = fig2::NX_DEFAULT,
         columns = fig3::COLUMNS,
         study = fig3::STUDY_COLUMNS.map(|c| c.to_string()).join(", "),
-        khi_n = gsph::scene::khi::Khi::cin10_1to2().layout(fig3::COLUMNS).len(),
+        khi_n = gsph::scene::khi::Khi::cin10_1to2()
+            .layout(fig3::COLUMNS)
+            .len(),
     )
 }
 

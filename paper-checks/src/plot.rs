@@ -771,36 +771,6 @@ fn draw_scatter<DB: DrawingBackend>(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_are_robust() {
-        assert_eq!(auto_range(std::iter::empty(), false), (0.0, 1.0));
-        let (a, b) = auto_range([f64::NAN, 3.0, 3.0, f64::INFINITY].into_iter(), false);
-        assert!(a < 3.0 && b > 3.0);
-        let (a, b) = auto_range([-1.0, 0.0, 10.0, 1000.0].into_iter(), true);
-        assert!(a > 0.0 && a < 10.0 && b > 1000.0);
-        let (a, b) = auto_range([-f64::MAX, f64::MAX].into_iter(), false);
-        assert!(a.is_finite() && b.is_finite() && a < b);
-        assert!(resolve_range(Some((1.0, f64::NAN)), std::iter::empty(), false, "x").is_err());
-        assert!(resolve_range(Some((0.0, 1.0)), std::iter::empty(), true, "x").is_err());
-        assert_eq!(
-            resolve_range(Some((2.0, 1.0)), std::iter::empty(), false, "x").unwrap(),
-            (1.0, 2.0)
-        );
-    }
-
-    #[test]
-    fn log_ranges_hold_two_decades() {
-        assert_eq!(decades(2.0, 8.0), (1.0, 10.0));
-        assert_eq!(decades(0.5, 5.0), (0.1, 10.0));
-        assert_eq!(decades(0.5, 20.0), (0.5, 20.0));
-        assert_eq!(log_label(&1e-3), "1e-3");
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Map panels
 
@@ -819,7 +789,11 @@ const VIRIDIS: [(u8, u8, u8); 9] = [
 
 /// The colour of `f` in [0, 1] (clamped).
 fn scale_colour(f: f64) -> RGBColor {
-    let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 };
+    let f = if f.is_finite() {
+        f.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = f * (VIRIDIS.len() - 1) as f64;
     let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
     let w = x - i as f64;
@@ -910,7 +884,10 @@ fn draw_map<DB: DrawingBackend>(
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_labels(label_count(bar_h.saturating_sub(top + bottom).max(1), base * 0.7))
+        .y_labels(label_count(
+            bar_h.saturating_sub(top + bottom).max(1),
+            base * 0.7,
+        ))
         .y_desc(mp.label.as_str())
         .label_style((FONT, base * TICK_SCALE))
         .axis_desc_style((FONT, base * TICK_SCALE))
@@ -926,4 +903,34 @@ fn draw_map<DB: DrawingBackend>(
         )
     }))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_robust() {
+        assert_eq!(auto_range(std::iter::empty(), false), (0.0, 1.0));
+        let (a, b) = auto_range([f64::NAN, 3.0, 3.0, f64::INFINITY].into_iter(), false);
+        assert!(a < 3.0 && b > 3.0);
+        let (a, b) = auto_range([-1.0, 0.0, 10.0, 1000.0].into_iter(), true);
+        assert!(a > 0.0 && a < 10.0 && b > 1000.0);
+        let (a, b) = auto_range([-f64::MAX, f64::MAX].into_iter(), false);
+        assert!(a.is_finite() && b.is_finite() && a < b);
+        assert!(resolve_range(Some((1.0, f64::NAN)), std::iter::empty(), false, "x").is_err());
+        assert!(resolve_range(Some((0.0, 1.0)), std::iter::empty(), true, "x").is_err());
+        assert_eq!(
+            resolve_range(Some((2.0, 1.0)), std::iter::empty(), false, "x").unwrap(),
+            (1.0, 2.0)
+        );
+    }
+
+    #[test]
+    fn log_ranges_hold_two_decades() {
+        assert_eq!(decades(2.0, 8.0), (1.0, 10.0));
+        assert_eq!(decades(0.5, 5.0), (0.1, 10.0));
+        assert_eq!(decades(0.5, 20.0), (0.5, 20.0));
+        assert_eq!(log_label(&1e-3), "1e-3");
+    }
 }

@@ -26,7 +26,8 @@ pub const SPH_GAUSS: &str = "sph/kernel=gaussian/eta=1.5";
 
 /// The spec of a scheme name (an [`Error::Scheme`] naming the fault if it does not parse).
 pub fn parse(name: &str) -> Result<SchemeSpec> {
-    name.parse().map_err(|e: SpecError| Error::Scheme(format!("'{name}': {e}")))
+    name.parse()
+        .map_err(|e: SpecError| Error::Scheme(format!("'{name}': {e}")))
 }
 
 #[cfg(test)]

@@ -32,13 +32,19 @@ fn gsph_grows_the_seeded_mode_and_sph_does_not() {
         .collect();
     let rate = |k: usize| growth(&runs[k]).rate() / theory;
     let (g, s) = (rate(0), rate(1));
-    eprintln!("rate / theory: {} {g:.3}, {} {s:.3}", runs[0].scheme, runs[1].scheme);
+    eprintln!(
+        "rate / theory: {} {g:.3}, {} {s:.3}",
+        runs[0].scheme, runs[1].scheme
+    );
     assert!(g > fig3::thresholds::GROWTH, "I02 GSPH rate / theory {g}");
     assert!(s < g, "standard SPH rate / theory {s} not below I02's {g}");
     let noise = |k: usize| pressure_noise(&setup, frame_at(&runs[k], 1.0).unwrap());
     let (ng, ns) = (noise(0), noise(1));
     eprintln!("pressure noise at 1 tau_KH: {ng:.4e} {ns:.4e}");
-    assert!(ng < ns, "I02 GSPH pressure noise {ng} not below standard SPH's {ns}");
+    assert!(
+        ng < ns,
+        "I02 GSPH pressure noise {ng} not below standard SPH's {ns}"
+    );
 }
 
 /// Every row of Figs. 3 and 4 at the main job's resolution.

@@ -526,7 +526,7 @@ fn boxed_simulation_steps_as_the_concrete_one() {
         }
     }
     compare::<f64, _>("sph", StandardSph::new(CubicSpline, 2.0));
-    compare::<f32, _>("cw03/hllc", Gsph::cw03(CubicSpline, Hllc::default(), 2.0));
+    compare::<f32, _>("cw03/hllc", Gsph::cw03(CubicSpline, Hllc, 2.0));
     compare::<f64, _>(
         "gsph2/exact/cubic/mc",
         Gsph::i02(Gaussian, Cubic::new(), Exact::default(), Order::Second, 1.5).with_limiter(Mc),

@@ -279,7 +279,8 @@ pub struct SchemeRun {
 
 /// Runs the named scheme (a spec or a variant of [`crate::variants`]) to 4 t_sc at `nx`.
 pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun> {
-    let (run, snapshots) = run_damping_full::<f64>(&crate::variants::parse(name)?, nx, 4.0, &SNAPSHOTS, eq)?;
+    let (run, snapshots) =
+        run_damping_full::<f64>(&crate::variants::parse(name)?, nx, 4.0, &SNAPSHOTS, eq)?;
     Ok(SchemeRun {
         label: crate::fig1::scene::label(name)?,
         run,

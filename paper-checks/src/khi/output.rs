@@ -55,7 +55,10 @@ pub fn write_mode(setup: &Khi, runs: &[Arc<KhiRun>], dir: &Path, name: &str) -> 
             let t1 = t0 + (0.5f64 / a0).ln() / sigma;
             series.push(Series {
                 label: format!("linear theory, sigma tau_KH = {sigma:.2}"),
-                points: vec![(t0, a0), (t1.min(t_end), a0 * (sigma * (t1.min(t_end) - t0)).exp())],
+                points: vec![
+                    (t0, a0),
+                    (t1.min(t_end), a0 * (sigma * (t1.min(t_end) - t0)).exp()),
+                ],
                 style: Style::Dashed,
                 colour: 6,
             });
@@ -63,10 +66,7 @@ pub fn write_mode(setup: &Khi, runs: &[Arc<KhiRun>], dir: &Path, name: &str) -> 
     }
     let n = runs.first().map_or(0, |r| r.n);
     let fig = Figure {
-        title: format!(
-            "KHI 1:{}: amplitude of the seeded mode, N = {n}",
-            setup.chi
-        ),
+        title: format!("KHI 1:{}: amplitude of the seeded mode, N = {n}", setup.chi),
         rows: 1,
         cols: 1,
         cell_px: (1000, 650),
@@ -106,11 +106,7 @@ pub fn write_maps(
     };
     let (range, label, what) = match field {
         Field::Density => ((setup.rho_u, setup.rho_l()), "density", "density"),
-        Field::Pressure => (
-            (0.9 * setup.p0, 1.1 * setup.p0),
-            "pressure",
-            "pressure",
-        ),
+        Field::Pressure => ((0.9 * setup.p0, 1.1 * setup.p0), "pressure", "pressure"),
     };
     let mut cells = Vec::new();
     for r in runs {
