@@ -31,7 +31,7 @@ use std::sync::Arc;
 use gsph::scene::khi::Khi;
 
 use crate::error::Result;
-use crate::khi::analysis::{frame_at, growth, pressure_noise, rollup, theory_rate};
+use crate::khi::analysis::{frame_at, growth, pressure_noise, rollup, scale_rows, theory_rate};
 use crate::khi::{KhiRun, Request, output, run_cached};
 use crate::report::{Cmp, Row};
 use crate::variants::parse;
@@ -95,24 +95,7 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
 /// The rows of Fig. 3 from the runs (the first is the paper's scheme).
 pub fn rows(setup: &Khi, runs: &[Arc<KhiRun>]) -> Vec<Row> {
     let theory = theory_rate(setup);
-    let mut out = vec![
-        Row::new(
-            "fig3",
-            "-",
-            "tau_KH of Eq. 25 from the stated parameters (the paper states 0.43)",
-            "tau_KH",
-            setup.tau_kh(),
-            Cmp::Info,
-        ),
-        Row::new(
-            "fig3",
-            "-",
-            "compressible vortex-sheet growth rate between the walls (incompressible: 2 pi)",
-            "sigma tau_KH",
-            theory,
-            Cmp::Info,
-        ),
-    ];
+    let mut out = scale_rows("fig3", setup, " (the paper states 0.43)");
     for (k, r) in runs.iter().enumerate() {
         let tag = format!("columns={}, N={}", r.columns, r.n);
         let g = growth(r);

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use gsph::scene::khi::Khi;
 
 use crate::error::Result;
-use crate::khi::analysis::{frame_at, growth, rollup, theory_rate};
+use crate::khi::analysis::{frame_at, growth, rollup, scale_rows, theory_rate};
 use crate::khi::{KhiRun, Request, output, run_cached};
 use crate::report::{Cmp, Row};
 use crate::variants::parse;
@@ -56,24 +56,7 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
 /// snapshot times, against the theory.
 pub fn rows(setup: &Khi, runs: &[Arc<KhiRun>]) -> Vec<Row> {
     let theory = theory_rate(setup);
-    let mut out = vec![
-        Row::new(
-            "fig5",
-            "-",
-            "tau_KH of Eq. 25 at 1:10",
-            "tau_KH",
-            setup.tau_kh(),
-            Cmp::Info,
-        ),
-        Row::new(
-            "fig5",
-            "-",
-            "compressible vortex-sheet growth rate between the walls (incompressible: 2 pi)",
-            "sigma tau_KH",
-            theory,
-            Cmp::Info,
-        ),
-    ];
+    let mut out = scale_rows("fig5", setup, ", 1:10");
     for (k, r) in runs.iter().enumerate() {
         let per_lambda = r.columns as f64 * setup.lambda / setup.width;
         let tag = format!(

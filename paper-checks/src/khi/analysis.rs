@@ -7,6 +7,7 @@ use gsph::scene::khi::Khi;
 use super::run::{Frame, KhiRun};
 use crate::kh_theory::{Layer, unstable_mode};
 use crate::khi_metrics::{ExpFit, fit_growth, interface_pressure_noise, overturned_fraction};
+use crate::report::{Cmp, Row};
 
 /// The linear phase of the fit starts here (τ_KH): the seed v_y = A₀ sin kx for |y| < 0.05 is
 /// not the eigenfunction (∝ e^{−k|y|}); it excites the growing and the decaying mode alike, and
@@ -98,4 +99,27 @@ pub fn pressure_noise(setup: &Khi, frame: &Frame) -> f64 {
 /// The frame of `run` at time `t` (τ_KH), if it was kept.
 pub fn frame_at(run: &KhiRun, t: f64) -> Option<&Frame> {
     run.frames.iter().find(|f| (f.t - t).abs() < 1e-9)
+}
+
+/// The two reported rows of the set-up's time and rate scales: τ_KH of Eq. 25 (with `note`,
+/// e.g. the paper's stated value) and [`theory_rate`].
+pub fn scale_rows(check: &str, setup: &Khi, note: &str) -> Vec<Row> {
+    vec![
+        Row::new(
+            check,
+            "-",
+            format!("tau_KH of Eq. 25 from the stated parameters{note}"),
+            "tau_KH",
+            setup.tau_kh(),
+            Cmp::Info,
+        ),
+        Row::new(
+            check,
+            "-",
+            "compressible vortex-sheet growth rate between the walls (incompressible: 2 pi)",
+            "sigma tau_KH",
+            theory_rate(setup),
+            Cmp::Info,
+        ),
+    ]
 }
