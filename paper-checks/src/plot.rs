@@ -691,6 +691,22 @@ where
 // ---------------------------------------------------------------------------------------------
 // Scatter panels
 
+/// The plotting box of width/height `aspect` inside `avail_w` × `avail_h` pixels (the whole
+/// area for a non-finite or non-positive aspect), and the spare pixels along x and y that
+/// centre it.
+fn equal_aspect(avail_w: f64, avail_h: f64, aspect: f64) -> (f64, f64, u32, u32) {
+    let (pw, ph) = if !aspect.is_finite() || aspect <= 0.0 {
+        (avail_w, avail_h)
+    } else if avail_w / avail_h > aspect {
+        (avail_h * aspect, avail_h)
+    } else {
+        (avail_w, avail_w / aspect)
+    };
+    let ex = (avail_w - pw).max(0.0).round() as u32;
+    let ey = (avail_h - ph).max(0.0).round() as u32;
+    (pw, ph, ex, ey)
+}
+
 fn draw_scatter<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     sc: &Scatter,
@@ -709,16 +725,7 @@ fn draw_scatter<DB: DrawingBackend>(
     // Equal aspect: shrink the plotting box along one direction and centre it.
     let avail_w = w.saturating_sub(2 * fr.margin + fr.y_label).max(1) as f64;
     let avail_h = h.saturating_sub(2 * fr.margin + fr.x_label).max(1) as f64;
-    let aspect = (xhi - xlo) / (yhi - ylo);
-    let (pw, ph) = if !aspect.is_finite() || aspect <= 0.0 {
-        (avail_w, avail_h)
-    } else if avail_w / avail_h > aspect {
-        (avail_h * aspect, avail_h)
-    } else {
-        (avail_w, avail_w / aspect)
-    };
-    let ex = (avail_w - pw).max(0.0).round() as u32;
-    let ey = (avail_h - ph).max(0.0).round() as u32;
+    let (pw, ph, ex, ey) = equal_aspect(avail_w, avail_h, (xhi - xlo) / (yhi - ylo));
     let mut chart = ChartBuilder::on(&area)
         .margin_left(fr.margin + ex / 2)
         .margin_right(fr.margin + ex - ex / 2)
@@ -831,14 +838,7 @@ fn draw_map<DB: DrawingBackend>(
     let y_label = (base * 3.2).round() as u32;
     let avail_w = pw.saturating_sub(2 * fr.margin + y_label).max(1) as f64;
     let avail_h = ph.saturating_sub(2 * fr.margin + fr.x_label).max(1) as f64;
-    let aspect = (xhi - xlo) / (yhi - ylo);
-    let (bw, bh) = if avail_w / avail_h > aspect {
-        (avail_h * aspect, avail_h)
-    } else {
-        (avail_w, avail_w / aspect)
-    };
-    let ex = (avail_w - bw).max(0.0).round() as u32;
-    let ey = (avail_h - bh).max(0.0).round() as u32;
+    let (bw, bh, ex, ey) = equal_aspect(avail_w, avail_h, (xhi - xlo) / (yhi - ylo));
     let mut chart = ChartBuilder::on(&plot_area)
         .margin_left(fr.margin + ex / 2)
         .margin_right(fr.margin + ex - ex / 2)
