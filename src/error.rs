@@ -127,6 +127,13 @@ pub enum Error {
     /// A run-time built scheme asked for in a precision or dimension the library does not
     /// compile specs for ([`crate::select::SchemeSpec::simulation`]: `f32`, `f64` in 1-3 D).
     UnsupportedInstance { precision: &'static str, dim: usize },
+    /// A glass relaxation ([`crate::scene::glass`]) did not bring the density scatter below its
+    /// tolerance within the steps allowed.
+    GlassNotSettled {
+        scatter: f64,
+        tolerance: f64,
+        steps: u64,
+    },
 }
 
 impl From<RiemannFailure> for Error {
@@ -287,6 +294,15 @@ impl fmt::Display for Error {
                 f,
                 "no scheme built from a spec for {precision} in {dim} dimensions (f32 or f64, \
                  1 to 3 dimensions; other types build their scheme with SchemeSpec::visit)"
+            ),
+            Error::GlassNotSettled {
+                scatter,
+                tolerance,
+                steps,
+            } => write!(
+                f,
+                "glass relaxation reached a density scatter of {scatter:.3e} after {steps} steps, \
+                 not below the tolerance {tolerance:.3e} (allow more steps or more damping)"
             ),
         }
     }

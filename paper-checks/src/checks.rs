@@ -4,15 +4,17 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{fig1, fig2, fig3, fig5, fig6};
+use crate::{fig1, fig2, fig3, fig5, fig6, fig7};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Settings {
     /// Fig. 2 resolution: upper-layer columns.
     pub nx: usize,
-    /// KHI resolution (Figs. 3-4): upper-layer columns.
+    /// KHI resolution (Figs. 3-6): upper-layer columns.
     pub khi_columns: usize,
+    /// Blob resolution (Fig. 7): particles of the glass tile.
+    pub glass_n: usize,
 }
 
 impl Default for Settings {
@@ -20,6 +22,28 @@ impl Default for Settings {
         Self {
             nx: fig2::NX_DEFAULT,
             khi_columns: fig3::COLUMNS,
+            glass_n: fig7::GLASS_N,
+        }
+    }
+}
+
+impl Settings {
+    /// The quick run (`--quick`): the KHI at [`fig3::QUICK_COLUMNS`], the blob at
+    /// [`fig7::QUICK_GLASS_N`]; the claims that need more resolution may fail.
+    pub fn quick() -> Self {
+        Self {
+            khi_columns: fig3::QUICK_COLUMNS,
+            glass_n: fig7::QUICK_GLASS_N,
+            ..Self::default()
+        }
+    }
+
+    /// The paper's resolution (`--full`): N ≈ 10^5 in the KHI 1:2 and blob scenes.
+    pub fn full() -> Self {
+        Self {
+            khi_columns: fig3::FULL_COLUMNS,
+            glass_n: fig7::FULL_GLASS_N,
+            ..Self::default()
         }
     }
 }
@@ -34,7 +58,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 6] = [
+pub static CHECKS: [Check; 7] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -66,6 +90,11 @@ pub static CHECKS: [Check; 6] = [
         name: "fig6",
         about: "the fig3 KHI on a lattice rotated by 45 degrees (I02 GSPH)",
         run: |s, out| fig6::check(s.khi_columns, out),
+    },
+    Check {
+        name: "fig7",
+        about: "blob test to 8 tau_cc: cloud fraction of I02 GSPH against standard SPH",
+        run: |s, out| fig7::check(s.glass_n, out),
     },
 ];
 

@@ -45,8 +45,13 @@ pub const SCHEMES: [&str; 4] = [
 ];
 /// The paper's snapshot times (τ_KH), Fig. 3; Fig. 4 shows 1.0 and 2.0.
 pub const SNAPSHOTS: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
-/// Upper-layer columns of the default run (N = 14 688; 48 per wavelength above, 68 below).
-pub const COLUMNS: usize = 96;
+/// Upper-layer columns of the default run (N = 6 336; 32 particles per wavelength above, 45
+/// below): the smallest resolution at which the asserted claims are decided, within the main
+/// job's time budget (see the resolution study).
+pub const COLUMNS: usize = 64;
+/// Upper-layer columns of `--quick` and of `--full` (N = 101 472, the paper's N ≈ 10^5).
+pub const QUICK_COLUMNS: usize = 32;
+pub const FULL_COLUMNS: usize = 240;
 /// Resolutions of the resolution study (`--study`), to [`STUDY_T_END`].
 pub const STUDY_COLUMNS: [usize; 3] = [64, 96, 128];
 pub const STUDY_T_END: f64 = 1.0;

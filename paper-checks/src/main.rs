@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use paper_checks::checks::{self, CHECKS, Check, Settings};
 use paper_checks::report::{self, Row};
-use paper_checks::{Error, Result, fig2, fig3};
+use paper_checks::{Error, Result, fig2, fig3, fig7};
 
 /// The help text, with one entry per check of [`CHECKS`].
 fn help() -> String {
@@ -33,29 +33,52 @@ fn help() -> String {
 paper-checks: numerical checks of Cha, Inutsuka & Nayakshin (2010), 'Kelvin-Helmholtz
 instabilities with Godunov SPH', with gsph.
 
-Usage: paper-checks [--check {names}] [--out <dir>] [--nx <n>] [--columns <n>] [--json]
+Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
+                    [--glass-n <n>] [--quick | --full] [--study] [--json]
 
-  --check {names}  run one check (default: all)
+  --check <name>     run one check (default: all): {names}
 {checks}  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
                      (default paper-checks/out)
   --nx <n>           Fig. 2 resolution: upper-layer columns (default {nx}, N = 2520;
                      80 gives N = 10080)
-  --columns <n>      KHI resolution (fig3, fig4): upper-layer columns (default {columns},
+  --columns <n>      KHI resolution (fig3-fig6): upper-layer columns (default {columns},
                      N = {khi_n}; the paper's N = 1e5 is about 240)
+  --glass-n <n>      blob resolution (fig7): particles of the glass tile (default {glass_n},
+                     N = {blob_n}; the paper's N = 1e5 is about 3910)
+  --quick            the KHI at {quick_c} columns and the blob at a glass of {quick_g}
+                     (minutes; claims that need resolution may fail)
+  --full             the paper's N = 1e5: the KHI at {full_c} columns, the blob at a
+                     glass of {full_g} (hours)
   --study            instead of the checks, the KHI resolution study: I02 GSPH on the
                      1:2 scene at {study} columns to 1 tau_KH
   --json             print the rows as a JSON array instead of a table
   --help             this text
 
 Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run error.",
-        names = names.join("|"),
+        names = names.join(", "),
         nx = fig2::NX_DEFAULT,
         columns = fig3::COLUMNS,
         study = fig3::STUDY_COLUMNS.map(|c| c.to_string()).join(", "),
+        glass_n = fig7::GLASS_N,
+        quick_c = fig3::QUICK_COLUMNS,
+        quick_g = fig7::QUICK_GLASS_N,
+        full_c = fig3::FULL_COLUMNS,
+        full_g = fig7::FULL_GLASS_N,
+        blob_n = blob_particles(fig7::GLASS_N),
         khi_n = gsph::scene::khi::Khi::cin10_1to2()
             .layout(fig3::COLUMNS)
             .len(),
     )
+}
+
+/// Particles of the blob scene with a glass of `n`: the box holds 24 tiles, of which the blob
+/// covers π r_b²/(16/χ) (ambient particles inside it dropped, blob particles added).
+fn blob_particles(n: usize) -> usize {
+    let b = gsph::scene::blob::Blob::cin10();
+    let tile_area = b.tile * b.tile;
+    let box_area = (b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]);
+    let blob_area = std::f64::consts::PI * b.radius * b.radius;
+    (n as f64 * ((box_area - blob_area) + blob_area * b.chi) / tile_area).round() as usize
 }
 
 struct Opts {
@@ -84,6 +107,8 @@ fn parse() -> Result<Option<Opts>> {
             "--help" | "-h" => return Ok(None),
             "--json" => o.json = true,
             "--study" => o.study = true,
+            "--quick" => o.settings = Settings::quick(),
+            "--full" => o.settings = Settings::full(),
             "--check" => {
                 let c = value("--check")?;
                 let names: Vec<&str> = CHECKS.iter().map(|c| c.name).collect();
@@ -101,6 +126,13 @@ fn parse() -> Result<Option<Opts>> {
                 o.settings.khi_columns =
                     v.parse().ok().filter(|&n: &usize| n >= 16).ok_or_else(|| {
                         Error::Usage(format!("--columns needs an integer >= 16, got '{v}'"))
+                    })?;
+            }
+            "--glass-n" => {
+                let v = value("--glass-n")?;
+                o.settings.glass_n =
+                    v.parse().ok().filter(|&n: &usize| n >= 64).ok_or_else(|| {
+                        Error::Usage(format!("--glass-n needs an integer >= 64, got '{v}'"))
                     })?;
             }
             "--nx" => {

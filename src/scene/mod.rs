@@ -5,6 +5,8 @@
 //! the initial smoothing lengths h = η (m/ρ)^{1/D}, the spacing the scheme's density estimate
 //! expects.
 
+pub mod blob;
+pub mod glass;
 pub mod khi;
 pub mod lattice;
 pub mod shear;

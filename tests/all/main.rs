@@ -4,6 +4,7 @@ mod common;
 mod custom_scheme;
 mod density;
 mod diagnostics;
+mod glass;
 mod interpolant;
 mod kernel;
 mod limiter;

@@ -117,17 +117,34 @@ fn conservation_in_periodic_box() {
         .quickcheck(check as fn(u64) -> TestResult);
 }
 
-/// Standard SPH with KDK conserves energy to the integrator's truncation error: over 15 steps
-/// of a random box at Courant 0.3 the relative drift stays below 1e-4 (measured ~1e-6).
+/// Standard SPH with KDK conserves energy to the leapfrog's truncation error, O(Δt²) over a
+/// fixed time span: on a random box (15 steps at Courant number C = 0.3, 30 at 0.15, 60 at
+/// 0.075) the relative energy drift falls with C at an observed order
+/// log₂(ΔE(C)/ΔE(C/2)) above 1.5 between 0.15 and 0.075, which a second-order integrator
+/// reaches and a first-order one does not (measured 1.71 in 1-D, 1.85 in 2-D; 1.0-1.6 between
+/// 0.3 and 0.15, before the asymptotic range). The h iteration does not contribute: its
+/// tolerance from 1e-6 to 1e-12 leaves the drift unchanged to four digits.
 #[test]
-fn standard_sph_energy_bound() {
+fn standard_sph_energy_error_is_second_order_in_the_step() {
+    let drift = |courant: f64, seed: u64, two_d: bool| {
+        let mut s = StandardSph::new(CubicSpline, 1.2);
+        s.courant = courant;
+        let steps = (4.5 / courant).round() as usize;
+        if two_d {
+            drifts::<_, 2>(s, 1.2, seed, 16, steps).1
+        } else {
+            drifts::<_, 1>(s, 1.2, seed, 64, steps).1
+        }
+    };
     for seed in [1, 2] {
-        let (_, de1) = drifts::<_, 1>(StandardSph::new(CubicSpline, 1.2), 1.2, seed, 64, 15);
-        let (_, de2) = drifts::<_, 2>(StandardSph::new(CubicSpline, 1.2), 1.2, seed, 16, 15);
-        assert!(
-            de1 < 1e-4 && de2 < 1e-4,
-            "energy drift {de1:e} (1-D), {de2:e} (2-D)"
-        );
+        for two_d in [false, true] {
+            let (coarse, fine) = (drift(0.15, seed, two_d), drift(0.075, seed, two_d));
+            let order = (coarse / fine).log2();
+            assert!(
+                order > 1.5,
+                "seed {seed}, 2-D {two_d}: drift {coarse:e} at C = 0.15, {fine:e} at 0.075, order {order}"
+            );
+        }
     }
 }
 

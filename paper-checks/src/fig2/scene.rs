@@ -204,12 +204,7 @@ fn drive<T: Real>(
             .collect(),
     };
     // Segments end exactly at the snapshot times.
-    let mut stops: Vec<f64> = snaps
-        .iter()
-        .copied()
-        .filter(|&t| t > 0.0 && t < t_end)
-        .collect();
-    stops.push(t_end);
+    let stops = crate::record::stops(snaps, t_end);
     if snaps.contains(&0.0) {
         shots.push(snap(sim));
     }
