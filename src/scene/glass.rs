@@ -171,6 +171,10 @@ fn unit_box_particles<const D: usize>(
 
 impl<const D: usize> Glass<D> {
     /// Relaxes a random start to a glass (module docs).
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "a NaN scatter must count as not settled"
+    )]
     pub fn generate(config: &GlassConfig) -> Result<Self> {
         config.validate()?;
         let domain =
