@@ -794,6 +794,9 @@ pub trait DynSimulation<T: Real, const D: usize>: Send {
     fn particles(&self) -> &Particles<T, D>;
     /// [`Simulation::particles_mut`].
     fn particles_mut(&mut self) -> &mut Particles<T, D>;
+    /// [`Simulation::state`], for [`crate::select::SchemeSpec::resume`] or
+    /// [`Simulation::resume`].
+    fn state(&self) -> State<T, D>;
     /// [`Simulation::derivatives`].
     fn derivatives(&self) -> &Derivatives<T, D>;
     /// [`Simulation::time`].
@@ -840,6 +843,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> DynSimulation<T, D> for Simu
     }
     fn particles_mut(&mut self) -> &mut Particles<T, D> {
         Simulation::particles_mut(self)
+    }
+    fn state(&self) -> State<T, D> {
+        Simulation::state(self)
     }
     fn derivatives(&self) -> &Derivatives<T, D> {
         Simulation::derivatives(self)

@@ -67,8 +67,10 @@ use std::any::Any;
 use std::fmt;
 use std::str::FromStr;
 
+use crate::domain::Domain;
+use crate::eos::IdealGas;
 use crate::error::Error;
-use crate::integrate::{DynSimulation, RunConfig, Simulation};
+use crate::integrate::{DynSimulation, RunConfig, Simulation, State};
 use crate::interpolant::{Cubic, DensityInterpolant, Linear, Point};
 use crate::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
@@ -976,17 +978,45 @@ impl SchemeSpec {
         scene: Scene<T, D>,
         config: RunConfig,
     ) -> crate::Result<Box<dyn DynSimulation<T, D>>> {
+        self.instance(Start::New(scene), config)
+    }
+
+    /// The scheme of this spec in `D` dimensions continuing `state` (from
+    /// [`DynSimulation::state`] or [`Simulation::state`]) in `domain` with `eos` and `config`,
+    /// behind [`DynSimulation`]: built with [`SchemeSpec::visit`] and [`Simulation::resume`]
+    /// (which validates the state). With the domain, gas and run parameters of the simulation
+    /// the state was taken from, and a spec naming its scheme, the continuation is that
+    /// simulation's, bit for bit. Compiled for the instances of [`SchemeSpec::simulation`],
+    /// with the same [`Error::UnsupportedInstance`] for the others.
+    pub fn resume<T: Real, const D: usize>(
+        &self,
+        domain: Domain<T, D>,
+        eos: IdealGas<T>,
+        state: State<T, D>,
+        config: RunConfig,
+    ) -> crate::Result<Box<dyn DynSimulation<T, D>>> {
+        self.instance(Start::Resume(domain, eos, state), config)
+    }
+
+    /// The boxed simulation of `start` for `T` and `D` among the compiled instances: the
+    /// generic parameters are matched by downcasting, and the instance's non-generic builder
+    /// (`build_f64_2`, ...) runs [`Build`].
+    fn instance<T: Real, const D: usize>(
+        &self,
+        start: Start<T, D>,
+        config: RunConfig,
+    ) -> crate::Result<Box<dyn DynSimulation<T, D>>> {
         let unsupported = || Error::UnsupportedInstance {
             precision: std::any::type_name::<T>(),
             dim: D,
         };
-        let mut scene: Box<dyn Any> = Box::new(scene);
+        let mut start: Box<dyn Any> = Box::new(start);
         macro_rules! compiled {
             ($($t:ty, $d:literal => $build:ident;)+) => {$(
-                scene = match scene.downcast::<Scene<$t, $d>>() {
-                    Ok(sc) => {
+                start = match start.downcast::<Start<$t, $d>>() {
+                    Ok(st) => {
                         // T = $t and D = $d here: the box holds a Box<dyn DynSimulation<T, D>>.
-                        let sim: Box<dyn Any> = Box::new($build(self, *sc, config)?);
+                        let sim: Box<dyn Any> = Box::new($build(self, *st, config)?);
                         return sim
                             .downcast::<Box<dyn DynSimulation<T, D>>>()
                             .map(|sim| *sim)
@@ -1004,21 +1034,28 @@ impl SchemeSpec {
             f32, 2 => build_f32_2;
             f32, 3 => build_f32_3;
         }
-        drop(scene);
+        drop(start);
         Err(unsupported())
     }
 }
 
+/// What a boxed simulation starts from: a scene ([`SchemeSpec::simulation`]) or a saved state
+/// ([`SchemeSpec::resume`]).
+enum Start<T: Real, const D: usize> {
+    New(Scene<T, D>),
+    Resume(Domain<T, D>, IdealGas<T>, State<T, D>),
+}
+
 macro_rules! build_fn {
     ($($name:ident: $t:ty, $d:literal;)+) => {$(
-        /// [`SchemeSpec::simulation`] for one precision and dimension (not generic: compiled
-        /// here once).
+        /// [`SchemeSpec::simulation`] and [`SchemeSpec::resume`] for one precision and
+        /// dimension (not generic: compiled here once).
         fn $name(
             spec: &SchemeSpec,
-            scene: Scene<$t, $d>,
+            start: Start<$t, $d>,
             config: RunConfig,
         ) -> crate::Result<Box<dyn DynSimulation<$t, $d>>> {
-            spec.visit(Build { scene, config })
+            spec.visit(Build { start, config })
         }
     )+};
 }
@@ -1032,27 +1069,31 @@ build_fn! {
     build_f32_3: f32, 3;
 }
 
-/// The visitor behind [`SchemeSpec::simulation`].
+/// The visitor behind [`SchemeSpec::simulation`] and [`SchemeSpec::resume`].
 struct Build<T: Real, const D: usize> {
-    scene: Scene<T, D>,
+    start: Start<T, D>,
     config: RunConfig,
 }
 
 impl<T: Real, const D: usize> SchemeVisitor<T, D> for Build<T, D> {
     type Output = crate::Result<Box<dyn DynSimulation<T, D>>>;
     fn visit<S: ForceScheme<T, D> + 'static>(self, scheme: S) -> Self::Output {
-        let Scene {
-            domain,
-            eos,
-            particles,
-        } = self.scene;
-        Ok(Box::new(Simulation::new(
-            scheme,
-            domain,
-            eos,
-            particles,
-            self.config,
-        )?))
+        Ok(match self.start {
+            Start::New(Scene {
+                domain,
+                eos,
+                particles,
+            }) => Box::new(Simulation::new(
+                scheme,
+                domain,
+                eos,
+                particles,
+                self.config,
+            )?),
+            Start::Resume(domain, eos, state) => {
+                Box::new(Simulation::resume(scheme, domain, eos, state, self.config)?)
+            }
+        })
     }
 }
 

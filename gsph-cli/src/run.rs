@@ -16,8 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use gsph::scene::shear_layer;
-use gsph::select::SchemeVisitor;
-use gsph::{ForceScheme, Real, Scene, Simulation};
+use gsph::{DynSimulation, Real, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::Error;
@@ -130,39 +129,25 @@ pub fn run(
     pool.install(|| dispatch(&resolved, restart, stop))
 }
 
-/// Picks the types of the run: precision, dimension, then (in the visitor) the scheme.
+/// Picks the types of the run, precision and dimension; the scheme is chosen at run time
+/// behind [`DynSimulation`] ([`gsph::select::SchemeSpec::simulation`]).
 fn dispatch(
     r: &Resolved,
     restart: Option<(&Path, &[u8])>,
     stop: &AtomicBool,
 ) -> Result<Outcome, Error> {
-    let v = Visit { r, restart, stop };
-    let s = r.scheme;
     match (r.precision, r.dim) {
-        (Precision::F64, 1) => s.visit::<f64, 1, _>(v),
-        (Precision::F64, 2) => s.visit::<f64, 2, _>(v),
-        (Precision::F64, 3) => s.visit::<f64, 3, _>(v),
-        (Precision::F32, 1) => s.visit::<f32, 1, _>(v),
-        (Precision::F32, 2) => s.visit::<f32, 2, _>(v),
-        (Precision::F32, 3) => s.visit::<f32, 3, _>(v),
+        (Precision::F64, 1) => drive::<f64, 1>(r, restart, stop),
+        (Precision::F64, 2) => drive::<f64, 2>(r, restart, stop),
+        (Precision::F64, 3) => drive::<f64, 3>(r, restart, stop),
+        (Precision::F32, 1) => drive::<f32, 1>(r, restart, stop),
+        (Precision::F32, 2) => drive::<f32, 2>(r, restart, stop),
+        (Precision::F32, 3) => drive::<f32, 3>(r, restart, stop),
         (_, d) => Err(ParamError {
             key: "dim",
             message: format!("{d}: 1, 2 or 3"),
         }
         .into()),
-    }
-}
-
-struct Visit<'a> {
-    r: &'a Resolved,
-    restart: Option<(&'a Path, &'a [u8])>,
-    stop: &'a AtomicBool,
-}
-
-impl<T: Real, const D: usize> SchemeVisitor<T, D> for Visit<'_> {
-    type Output = Result<Outcome, Error>;
-    fn visit<S: ForceScheme<T, D>>(self, scheme: S) -> Self::Output {
-        drive::<T, D, S>(scheme, self.r, self.restart, self.stop)
     }
 }
 
@@ -236,15 +221,15 @@ struct Output<'a> {
 }
 
 impl Output<'_> {
-    fn snapshot<T: Real, const D: usize, S: ForceScheme<T, D>>(
+    fn snapshot<T: Real, const D: usize>(
         &mut self,
-        sim: &Simulation<T, D, S>,
+        sim: &dyn DynSimulation<T, D>,
     ) -> Result<(), Error> {
         let k = self.record.snapshots.len();
         let stem = snapshot::stem(k);
         let title = format!(
             "{} t = {} step {}",
-            sim.scheme().name(),
+            sim.scheme_name(),
             sim.time(),
             sim.step()
         );
@@ -256,9 +241,9 @@ impl Output<'_> {
         snapshot::write_pvd(&self.dir.join(SERIES), &self.pvd)
     }
 
-    fn checkpoint<T: Real, const D: usize, S: ForceScheme<T, D>>(
+    fn checkpoint<T: Real, const D: usize>(
         &self,
-        sim: &Simulation<T, D, S>,
+        sim: &dyn DynSimulation<T, D>,
         file: &str,
     ) -> Result<PathBuf, Error> {
         let path = self.dir.join(file);
@@ -320,34 +305,31 @@ impl Progress {
     }
 }
 
-/// Steps a simulation of `scheme` through the run `r` (resuming the checkpoint `restart`).
-fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
-    scheme: S,
+/// Steps a simulation of the scheme of `r` through the run `r` (resuming the checkpoint
+/// `restart`).
+fn drive<T: Real, const D: usize>(
     r: &Resolved,
     restart: Option<(&Path, &[u8])>,
     stop: &AtomicBool,
 ) -> Result<Outcome, Error> {
     let started = Instant::now();
-    let (scene, metric) = build_scene::<T, D>(r, scheme.eta())?;
+    let (scene, metric) = build_scene::<T, D>(r, r.scheme.eta(D))?;
     let dir = r.out.as_path();
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let params = r.to_toml()?;
     let params_path = dir.join(PARAMS);
     write_atomic(&params_path, params.as_bytes()).map_err(io(&params_path))?;
-    let name = scheme.name();
     let diag_path = dir.join(DIAGNOSTICS);
     let (mut sim, mut out, mut diag) = match restart {
         None => {
-            let mut sim = scene
-                .into_simulation(scheme, r.config)
-                .map_err(Error::Setup)?;
+            let mut sim = r.scheme.simulation(scene, r.config).map_err(Error::Setup)?;
             // ρ, P, h of the initial snapshot.
             sim.refresh().map_err(Error::Setup)?;
             let reference = diagnostics::reference(sim.particles());
             let mut diag = Diagnostics::create(&diag_path, D, reference.clone(), metric)?;
             diag.row(sim.particles(), 0, 0.0, 0.0)?;
             let record = RunRecord {
-                scheme: name,
+                scheme: sim.scheme_name(),
                 params,
                 snapshots: Vec::new(),
                 reference,
@@ -357,16 +339,20 @@ fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
                 record,
                 pvd: Vec::new(),
             };
-            out.snapshot(&sim)?;
+            out.snapshot(sim.as_ref())?;
             (sim, out, diag)
         }
         Some((path, bytes)) => {
+            // The scheme's `ForceScheme::name`, which the checkpoint records.
+            let name = r.scheme.in_dim(D).to_string();
             let ck =
                 checkpoint::decode::<T, D>(bytes, &name).map_err(|source| Error::Checkpoint {
                     path: path.to_path_buf(),
                     source,
                 })?;
-            let sim = Simulation::resume(scheme, scene.domain, scene.eos, ck.state, r.config)
+            let sim = r
+                .scheme
+                .resume(scene.domain, scene.eos, ck.state, r.config)
                 .map_err(Error::Setup)?;
             let record = RunRecord {
                 params,
@@ -403,7 +389,7 @@ fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
                     diag.row(sim.particles(), info.step, info.time, info.dt)?;
                 }
                 if target.is_some_and(|t| info.time >= t * (1.0 - 1e-12)) {
-                    out.snapshot(&sim)?;
+                    out.snapshot(sim.as_ref())?;
                 }
                 let by_steps =
                     r.checkpoint_every_steps > 0 && info.step % r.checkpoint_every_steps == 0;
@@ -411,7 +397,7 @@ fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
                     && last_checkpoint.elapsed().as_secs_f64() >= r.checkpoint_every_seconds;
                 if by_steps || by_clock {
                     diag.flush()?;
-                    out.checkpoint(&sim, CHECKPOINT)?;
+                    out.checkpoint(sim.as_ref(), CHECKPOINT)?;
                     last_checkpoint = Instant::now();
                 }
                 progress.update(info.time, info.step);
@@ -424,7 +410,7 @@ fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
                 let title = format!("last good state, step {}", sim.step());
                 snapshot::write_vtu(&snap, sim.particles(), &title)?;
                 snapshot::write_csv(&dir.join("failure.csv"), sim.particles())?;
-                let checkpoint = out.checkpoint(&sim, FAILURE)?;
+                let checkpoint = out.checkpoint(sim.as_ref(), FAILURE)?;
                 return Err(Error::Step {
                     error,
                     step: sim.step(),
@@ -436,7 +422,7 @@ fn drive<T: Real, const D: usize, S: ForceScheme<T, D>>(
         }
     };
     diag.flush()?;
-    out.checkpoint(&sim, CHECKPOINT)?;
+    out.checkpoint(sim.as_ref(), CHECKPOINT)?;
     progress.bar.finish_and_clear();
     Ok(Outcome {
         status,

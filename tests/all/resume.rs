@@ -200,3 +200,88 @@ fn resume_refuses_inconsistent_states() {
         })
     ));
 }
+
+/// A spec's boxed simulation, its state taken through `DynSimulation::state` after k steps and
+/// resumed with `SchemeSpec::resume` on another thread count, ends 2K steps in the state of the
+/// uninterrupted boxed run, bit for bit (k = K, a reorder step, and k = K + 1), and its scheme is
+/// the spec's.
+#[test]
+fn spec_resumed_boxed_run_is_bit_identical() {
+    use gsph::select::SchemeSpec;
+    const K: usize = 8;
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let (one, two) = (pool(1), pool(2));
+    for name in ["gsph2/exact/linear/mc", "sph"] {
+        let spec: SchemeSpec = name.parse().unwrap();
+        let scene = shear_layer::<f64>(16, spec.eta(2)).unwrap();
+        let run = |sim: &mut dyn gsph::DynSimulation<f64, 2>, k: usize| {
+            for _ in 0..k {
+                sim.advance(f64::INFINITY).unwrap();
+            }
+        };
+        let straight = two.install(|| {
+            let mut sim = spec.simulation(scene.clone(), CONFIG).unwrap();
+            run(sim.as_mut(), 2 * K);
+            sim.state()
+        });
+        for k in [K, K + 1] {
+            let half = two.install(|| {
+                let mut sim = spec.simulation(scene.clone(), CONFIG).unwrap();
+                run(sim.as_mut(), k);
+                sim.state()
+            });
+            assert_eq!(half.step, k as u64);
+            let resumed = one.install(|| {
+                let mut sim = spec.resume(scene.domain, scene.eos, half, CONFIG).unwrap();
+                assert_eq!(sim.scheme_name(), spec.in_dim(2).to_string());
+                assert_eq!(sim.step(), k as u64);
+                run(sim.as_mut(), 2 * K - k);
+                sim.state()
+            });
+            assert_same_bits(&resumed, &straight);
+        }
+    }
+}
+
+/// Outside the compiled instances a spec-level resume is a typed error, not a panic.
+#[test]
+fn spec_resume_refuses_four_dimensions() {
+    use gsph::nalgebra::SVector;
+    use gsph::select::SchemeSpec;
+    use gsph::{Boundary, Derivatives, Domain, IdealGas, ParticleInit, Particles};
+    let spec: SchemeSpec = "gsph2".parse().unwrap();
+    let domain =
+        Domain::<f64, 4>::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic)
+            .unwrap();
+    let particles = Particles::new(ParticleInit {
+        x: vec![SVector::repeat(0.5)],
+        v: vec![SVector::zeros()],
+        m: vec![1.0],
+        u: vec![1.0],
+        h: vec![0.5],
+    })
+    .unwrap();
+    let state = State {
+        particles,
+        derivatives: Derivatives::zeros(1),
+        time: 0.0,
+        step: 0,
+        evaluated: false,
+        cell_order: None,
+    };
+    match spec.resume(domain, IdealGas::new(1.4).unwrap(), state, CONFIG) {
+        Err(e) => assert_eq!(
+            e,
+            Error::UnsupportedInstance {
+                precision: "f64",
+                dim: 4
+            }
+        ),
+        Ok(_) => panic!("a 4-D spec resume was built"),
+    }
+}
