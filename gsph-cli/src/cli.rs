@@ -50,7 +50,8 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     pub precision: Option<Precision>,
 
-    /// Dimension: 1, 2 or 3 for shock tubes [default: 1]; the other scenes are 2-D.
+    /// Dimension: 1, 2 or 3 for shock tubes, 1 or 2 for the density steps [default: 1]; the
+    /// other scenes are 2-D.
     #[arg(long, value_name = "D")]
     pub dim: Option<usize>,
 
@@ -58,8 +59,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "N")]
     pub n: Option<usize>,
 
-    /// Shear layer: nx × nx lattice; KHI: upper-layer lattice columns; at least 4
-    /// [default: 64].
+    /// Shear layer: nx × nx lattice [default: 64]; KHI: upper-layer lattice columns
+    /// [default: 64]; density steps: light-side columns per unit length, 1/Δ_l [default: 41];
+    /// damping: upper-layer columns [default: 40]; at least 4.
     #[arg(long, value_name = "NX")]
     pub nx: Option<usize>,
 
@@ -79,7 +81,8 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     pub ends: Option<Ends>,
 
-    /// End time [default: per scene: sod 0.2, Toro's times for toro1-5, shear 1, KHI 2 τ_KH].
+    /// End time [default: per scene: sod 0.2, Toro's times for toro1-5, shear 1, KHI 2 τ_KH,
+    /// density steps the sound crossing time of the light slab, damping 4 t_sc = 2π].
     #[arg(long, value_name = "T")]
     pub t_end: Option<f64>,
 

@@ -2,8 +2,8 @@
 //! totals, their drift from t = 0, and the scene's own metric.
 //!
 //! Columns: `step, t, dt, mass, p_x[, p_y[, p_z]], energy, mass_drift, momentum_drift,
-//! energy_drift` and the metric (`l1_rho` for shock tubes, `mode_amplitude` for the shear layer
-//! and the KHI scenes), where mass_drift = (M − M₀)/M₀, momentum_drift = |P − P₀| (P₀ is often
+//! energy_drift` and the metric (`l1_rho` for shock tubes, `mode_amplitude` for the shear layer,
+//! the KHI scenes and the damping test, `max_speed` for the density steps), where mass_drift = (M − M₀)/M₀, momentum_drift = |P − P₀| (P₀ is often
 //! zero) and energy_drift = (E − E₀)/|E₀|, E kinetic plus thermal. The metric reads x, v and
 //! the ρ, h of the last density evaluation (for the I02 step, at the start of the last step).
 
@@ -28,6 +28,9 @@ pub enum Metric {
     /// `interfaces` (y values): with d_i = h_i² exp(−k |y_i − y_I|) for the nearest interface
     /// y_I, A = 2 √((Σ v_y d sin kx / Σ d)² + (Σ v_y d cos kx / Σ d)²).
     ModeAmplitude { k: f64, interfaces: Vec<f64> },
+    /// The largest speed max |v_i|, zero in the exact solution of a scene at rest in pressure
+    /// equilibrium (the density steps).
+    MaxSpeed,
 }
 
 impl Metric {
@@ -36,6 +39,7 @@ impl Metric {
         match self {
             Metric::L1Rho(_) => "l1_rho",
             Metric::ModeAmplitude { .. } => "mode_amplitude",
+            Metric::MaxSpeed => "max_speed",
         }
     }
 
@@ -62,6 +66,11 @@ impl Metric {
                     d += w;
                 }
                 2.0 * ((s / d).powi(2) + (c / d).powi(2)).sqrt()
+            }
+            Metric::MaxSpeed => {
+                p.v.iter()
+                    .map(|v| v.map(|c| c.to_f64()).norm())
+                    .fold(0.0, f64::max)
             }
         }
     }

@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 use clap::ValueEnum;
 use gsph::RunConfig;
 use gsph::riemann::State;
-use gsph::scene::ShockTube;
 use gsph::scene::khi::Khi;
+use gsph::scene::{Damping, DensityStep, ShockTube};
 use gsph::select::SchemeSpec;
 use serde::{Deserialize, Serialize};
 
@@ -65,6 +65,18 @@ pub enum SceneName {
     #[serde(rename = "khi-diagonal")]
     #[value(name = "khi-diagonal")]
     KhiDiagonal,
+    /// Their Fig. 1 density step 1:2 in pressure equilibrium (1-D or 2-D, periodic).
+    #[serde(rename = "step-1to2")]
+    #[value(name = "step-1to2")]
+    Step1to2,
+    /// Their Fig. 1 density step 1:10.
+    #[serde(rename = "step-1to10")]
+    #[value(name = "step-1to10")]
+    Step1to10,
+    /// Their §3.2 (Fig. 2) perturbation damping test: a displaced interface between layers 1:2.
+    #[serde(rename = "damping")]
+    #[value(name = "damping")]
+    Damping,
 }
 
 impl SceneName {
@@ -82,6 +94,9 @@ impl SceneName {
             SceneName::Khi1to2 => "khi-1to2",
             SceneName::Khi1to10 => "khi-1to10",
             SceneName::KhiDiagonal => "khi-diagonal",
+            SceneName::Step1to2 => "step-1to2",
+            SceneName::Step1to10 => "step-1to10",
+            SceneName::Damping => "damping",
         }
     }
 
@@ -100,6 +115,15 @@ impl SceneName {
     /// Whether the scene is a shock tube (1-D, 2-D or 3-D).
     pub fn is_tube(&self) -> bool {
         self.toro().is_some() || *self == SceneName::Tube
+    }
+
+    /// The density ratio of the density-step scenes.
+    pub fn step_ratio(&self) -> Option<f64> {
+        match self {
+            SceneName::Step1to2 => Some(2.0),
+            SceneName::Step1to10 => Some(10.0),
+            _ => None,
+        }
     }
 
     /// The KHI set-up of the KHI scenes.
@@ -237,7 +261,8 @@ pub const RESTART_KEYS: &[&str] = &[
 pub enum Resolution {
     /// About this many particles in the tube (`n`).
     Particles(usize),
-    /// Lattice columns (`nx`): the shear layer's nx × nx, the KHI upper layer's columns.
+    /// Lattice columns (`nx`): the shear layer's nx × nx, the KHI and damping upper layer's
+    /// columns, the density step's light columns per unit length.
     Columns(usize),
 }
 
@@ -327,8 +352,10 @@ impl Params {
 
     /// Fills in the defaults of the scene and checks every value (a [`ParamError`] naming the
     /// key): a scene and a scheme that parses ([`SchemeSpec`]); `dim` 1, 2 or 3 for shock tubes
-    /// (default 1), 2 for the other scenes; `n` ≥ 18 only for shock tubes (default 400), `nx`
-    /// ≥ 4 only for the shear layer (default 64) and the KHI scenes (default 64); `left`,
+    /// (default 1), 1 or 2 for the density steps (default 1), 2 for the other scenes; `n` ≥ 18
+    /// only for shock tubes (default 400), `nx` ≥ 4 only for the shear layer (default 64), the
+    /// KHI scenes (default 64), the density steps (light columns per unit length, default 41)
+    /// and the damping test (upper-layer columns, default 40); `left`,
     /// `right` (ρ, u, P) and `gamma` (default 1.4) only for `tube`, which needs both states;
     /// `ends` only for shock tubes (default open for Toro's tests 2 and 5, mirror otherwise);
     /// `t_end`, `snapshot_every` finite and positive; `diagnostics_every` and `max_steps` ≥ 1;
@@ -349,14 +376,23 @@ impl Params {
             })?,
         };
         let tube_scene = scene.is_tube();
-        let dim = self.dim.unwrap_or(if tube_scene { 1 } else { 2 });
+        let step_scene = scene.step_ratio().is_some();
+        let dim = self
+            .dim
+            .unwrap_or(if tube_scene || step_scene { 1 } else { 2 });
         if tube_scene && !(1..=3).contains(&dim) {
             return err(
                 "dim",
                 format!("{dim}: a shock tube is run in 1, 2 or 3 dimensions"),
             );
         }
-        if !tube_scene && dim != 2 {
+        if step_scene && !(1..=2).contains(&dim) {
+            return err(
+                "dim",
+                format!("{dim}: the density step is run in 1 or 2 dimensions"),
+            );
+        }
+        if !tube_scene && !step_scene && dim != 2 {
             return err("dim", format!("{dim}: the {scene} scene is 2-D"));
         }
         let not_for = |key: &'static str, what: &str| -> Result<(), ParamError> {
@@ -366,7 +402,7 @@ impl Params {
             if self.nx.is_some() {
                 not_for(
                     "nx",
-                    "applies to the shear and KHI scenes (lattice columns)",
+                    "applies to the shear, KHI, step and damping scenes (lattice columns)",
                 )?;
             }
             let n = self.n.unwrap_or(400);
@@ -381,7 +417,11 @@ impl Params {
             if self.n.is_some() {
                 not_for("n", "applies to shock tubes (particle count); use nx")?;
             }
-            let nx = self.nx.unwrap_or(64);
+            let nx = self.nx.unwrap_or(match scene {
+                SceneName::Damping => 40,
+                _ if step_scene => 41,
+                _ => 64,
+            });
             if nx < 4 {
                 return err("nx", format!("{nx}: at least 4 lattice columns"));
             }
@@ -449,7 +489,9 @@ impl Params {
             }
             None
         };
-        let t_end = self.t_end.unwrap_or_else(|| default_t_end(scene));
+        let t_end = self
+            .t_end
+            .unwrap_or_else(|| default_t_end(scene, resolution));
         positive("t_end", t_end)?;
         let snapshot_every = self.snapshot_every.unwrap_or(t_end / 10.0);
         positive("snapshot_every", snapshot_every)?;
@@ -533,9 +575,15 @@ fn positive(key: &'static str, value: f64) -> Result<(), ParamError> {
 }
 
 /// End times: Toro's (2009, Table 4.1) for his tests, 0.2 for Sod and other tubes, one time unit
-/// for the shear layer, 2 τ_KH for the KHI scenes.
-fn default_t_end(scene: SceneName) -> f64 {
+/// for the shear layer, 2 τ_KH for the KHI scenes, the sound crossing time of the light slab
+/// ([`DensityStep::crossing_time`]) for the density steps, 4 t_sc (their Fig. 2) for the
+/// damping test.
+fn default_t_end(scene: SceneName, resolution: Resolution) -> f64 {
+    if let (Some(ratio), Resolution::Columns(nx)) = (scene.step_ratio(), resolution) {
+        return DensityStep::cin10(ratio, nx).crossing_time();
+    }
     match scene {
+        SceneName::Damping => 4.0 * Damping::T_SC,
         SceneName::Sod | SceneName::Tube => 0.2,
         SceneName::Toro1 => 0.25,
         SceneName::Toro2 => 0.15,

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use gsph::scene::shear_layer;
+use gsph::scene::{Damping, DensityStep, shear_layer};
 use gsph::{DynSimulation, Real, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -186,6 +186,21 @@ pub fn build_scene<T: Real, const D: usize>(
         let metric = Metric::ModeAmplitude {
             k: 4.0 * std::f64::consts::PI,
             interfaces: vec![0.25, 0.75],
+        };
+        return Ok((planar(scene)?, metric));
+    }
+    if let Some(ratio) = r.scene.step_ratio() {
+        let scene = DensityStep::cin10(ratio, n)
+            .scene::<T, D>(eta)
+            .map_err(Error::Setup)?;
+        return Ok((scene, Metric::MaxSpeed));
+    }
+    if r.scene == SceneName::Damping {
+        let damping = Damping::cin10();
+        let scene = damping.scene::<T>(n, eta).map_err(Error::Setup)?;
+        let metric = Metric::ModeAmplitude {
+            k: damping.kappa,
+            interfaces: vec![0.0],
         };
         return Ok((planar(scene)?, metric));
     }

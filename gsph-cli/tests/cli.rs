@@ -693,3 +693,196 @@ fn every_scene_runs() {
         assert!(mass_drift.abs() < 1e-6, "{scene}: mass drift {mass_drift}");
     }
 }
+
+/// The columns of a CSV file by header name.
+fn csv_columns(path: &Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols: std::collections::HashMap<String, Vec<f64>> =
+        names.iter().map(|n| (n.clone(), Vec::new())).collect();
+    for line in lines {
+        for (name, v) in names.iter().zip(line.split(',')) {
+            cols.get_mut(name).unwrap().push(v.parse().unwrap());
+        }
+    }
+    cols
+}
+
+/// A few steps of a Fig. 1 or Fig. 2 scene with `scheme`: the initial snapshot has the scene's
+/// stated state, and the run conserves mass exactly and momentum along the periodic axes to
+/// round-off. Returns the folder.
+fn fig_scene<const D: usize>(
+    scene: SceneName,
+    scheme: &str,
+    nx: usize,
+    layer_rho: impl Fn(&std::collections::HashMap<String, Vec<f64>>, usize) -> f64,
+    interior: impl Fn(&std::collections::HashMap<String, Vec<f64>>, usize) -> bool,
+    periodic_axes: &[usize],
+) -> PathBuf {
+    let name = format!("fig-{scene}-{D}d-{}", scheme.replace('/', "_"));
+    let dir = scratch(&name);
+    let p = Params {
+        scene: Some(scene),
+        scheme: Some(scheme.into()),
+        dim: Some(D),
+        nx: Some(nx),
+        max_steps: Some(4),
+        sort_every: Some(2),
+        quiet: Some(true),
+        out: Some(dir.clone()),
+        ..Params::default()
+    };
+    let o = go(p, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!((o.status, o.step), (Status::StepLimit, 4), "{name}");
+
+    // The initial state: at rest, u = P₀/((γ − 1) ρ_layer) exactly, and the summation density
+    // and pressure of the interior particles those of their layer.
+    let (gamma, p0) = match scene {
+        SceneName::Damping => (
+            gsph::scene::Damping::GAMMA,
+            gsph::scene::Damping::pressure(),
+        ),
+        _ => (5.0 / 3.0, 1.0),
+    };
+    let snap = csv_columns(&dir.join(format!("{}.csv", snapshot::stem(0))));
+    let n = snap["rho"].len();
+    assert_eq!(n, o.particles);
+    let mut checked = 0;
+    for i in 0..n {
+        let rho = layer_rho(&snap, i);
+        assert_eq!(snap["u"][i], p0 / ((gamma - 1.0) * rho), "{name}: u of {i}");
+        for a in ["vx", "vy"].iter().take(D) {
+            assert_eq!(snap[*a][i], 0.0, "{name}: {a} of {i}");
+        }
+        if interior(&snap, i) {
+            checked += 1;
+            assert!(
+                (snap["rho"][i] / rho - 1.0).abs() < 1e-2,
+                "{name}: rho of {i} = {} in a layer of {rho}",
+                snap["rho"][i]
+            );
+            assert!(
+                (snap["P"][i] / p0 - 1.0).abs() < 2e-2,
+                "{name}: P of {i} = {}",
+                snap["P"][i]
+            );
+        }
+    }
+    assert!(checked > n / 4, "{name}: {checked} interior particles");
+
+    // Mass exactly, momentum along the periodic axes to round-off of Σ m |v|.
+    let diag = csv_columns(&dir.join(DIAGNOSTICS));
+    assert_eq!(diag["mass"].len(), 5);
+    assert!(diag["mass_drift"].iter().all(|&d| d == 0.0), "{name}");
+    let canonical = scheme
+        .parse::<gsph::select::SchemeSpec>()
+        .unwrap()
+        .in_dim(D)
+        .to_string();
+    let end = read_checkpoint::<f64, D>(&dir.join(CHECKPOINT), &canonical).state;
+    let q = &end.particles;
+    let scale: f64 = (0..q.len()).map(|i| q.m[i] * q.v[i].norm()).sum();
+    assert!(scale > 0.0, "{name}: the particles stay at rest");
+    for &axis in periodic_axes {
+        let p: f64 = (0..q.len()).map(|i| q.m[i] * q.v[i][axis]).sum();
+        assert!(
+            p.abs() <= 1e-12 * scale,
+            "{name}: momentum {p} along {axis}, scale {scale}"
+        );
+    }
+    dir
+}
+
+/// The density steps of Fig. 1 (1:2 in 1-D and 2-D, 1:10 in 1-D) and the damping test of
+/// Fig. 2 run from `gsph run` with the scenes' stated states; I02 GSPH conserves the total
+/// energy of the periodic steps to round-off, and standard SPH pushes the particles at rest
+/// apart (the spurious repulsion, `max_speed` > 0).
+#[test]
+fn fig1_and_fig2_scenes_run_with_their_stated_states() {
+    use gsph::scene::{Damping, DensityStep};
+    let step = |ratio: f64, nx: usize| {
+        let lat = DensityStep::cin10(ratio, nx).lattice::<1>().unwrap();
+        let (x_a, len, dx_l) = (lat.x_a, lat.hi[0], lat.dx_l);
+        let layer = move |s: &std::collections::HashMap<String, Vec<f64>>, i: usize| {
+            if s["x"][i] < x_a { ratio } else { 1.0 }
+        };
+        // More than 8 light spacings from both interfaces (x = 0 ≡ len and x = x_a).
+        let interior = move |s: &std::collections::HashMap<String, Vec<f64>>, i: usize| {
+            let x = s["x"][i];
+            let d = x.min((x - x_a).abs()).min(len - x);
+            d > 8.0 * dx_l
+        };
+        (layer, interior)
+    };
+    for (scheme, ratio, nx) in [("gsph2", 2.0, 17), ("sph", 2.0, 17), ("gsph2", 10.0, 17)] {
+        let (layer, interior) = step(ratio, nx);
+        let scene = if ratio == 2.0 {
+            SceneName::Step1to2
+        } else {
+            SceneName::Step1to10
+        };
+        let dir = fig_scene::<1>(scene, scheme, nx, layer, interior, &[0]);
+        let diag = csv_columns(&dir.join(DIAGNOSTICS));
+        if scheme == "gsph2" {
+            for &e in &diag["energy_drift"] {
+                assert!(e.abs() < 1e-12, "{scene} {scheme}: energy drift {e}");
+            }
+        } else {
+            assert!(diag["max_speed"][4] > 0.0 && diag["max_speed"][0] == 0.0);
+        }
+    }
+    let (layer, interior) = step(2.0, 17);
+    fig_scene::<2>(SceneName::Step1to2, "gsph2", 17, layer, interior, &[0, 1]);
+
+    let lay = Damping::layout(16);
+    let upper = lay.a * lay.b;
+    fig_scene::<2>(
+        SceneName::Damping,
+        "gsph2",
+        16,
+        move |s, i| {
+            if (s["tag"][i] as usize) < upper {
+                Damping::RHO_UPPER
+            } else {
+                Damping::RHO_LOWER
+            }
+        },
+        // Beyond the density support (3 h) of the other layer; the mirror walls continue the
+        // lattices.
+        |s, i| s["y"][i].abs() > 0.95,
+        &[0],
+    );
+}
+
+/// The new scenes' dimensions and resolutions are checked by key.
+#[test]
+fn fig_scene_parameters_name_the_key() {
+    let resolve = |args: &[&str]| {
+        let mut all = vec!["gsph", "run"];
+        all.extend_from_slice(args);
+        let Command::Run(a) = Cli::try_parse_from(all).unwrap().command;
+        a.params().resolve().map_err(|e| e.key)
+    };
+    let r = resolve(&["step-1to2"]).unwrap();
+    assert_eq!(
+        (r.dim, r.resolution),
+        (1, gsph_cli::params::Resolution::Columns(41))
+    );
+    let crossing = gsph::scene::DensityStep::cin10(2.0, 41).crossing_time();
+    assert_eq!(r.t_end, crossing);
+    assert_eq!(resolve(&["step-1to10", "--dim", "2"]).map(|r| r.dim), Ok(2));
+    assert_eq!(resolve(&["step-1to2", "--dim", "3"]).err(), Some("dim"));
+    assert_eq!(resolve(&["step-1to2", "--n", "100"]).err(), Some("n"));
+    let d = resolve(&["damping"]).unwrap();
+    assert_eq!(
+        (d.dim, d.resolution),
+        (2, gsph_cli::params::Resolution::Columns(40))
+    );
+    assert_eq!(d.t_end, 4.0 * gsph::scene::Damping::T_SC);
+    assert_eq!(resolve(&["damping", "--dim", "1"]).err(), Some("dim"));
+    assert_eq!(resolve(&["damping", "--ends", "open"]).err(), Some("ends"));
+    let file = Params::from_toml("scene = \"step-1to10\"\nnx = 20\n").unwrap();
+    assert_eq!(file.scene, Some(SceneName::Step1to10));
+    assert_eq!(file.nx, Some(20));
+}

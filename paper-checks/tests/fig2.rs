@@ -96,7 +96,7 @@ fn scene_matches_section_3_2() {
         assert!(fig2::displacement(x, l, true).1.abs() < 1e-15);
         assert!(fig2::displacement(x, -l, false).1.abs() < 1e-15);
     }
-    let lay = fig2::Layout::for_nx(40);
+    let lay = gsph::scene::Damping::layout(40);
     assert_eq!(lay.c * lay.d, 2 * lay.a * lay.b);
-    assert_eq!(lay.n(), 2520);
+    assert_eq!(lay.len(), 2520);
 }

@@ -5,12 +5,16 @@
 //! the initial smoothing lengths h = η (m/ρ)^{1/D}, the spacing the scheme's density estimate
 //! expects.
 
+pub mod damping;
+pub mod density_step;
 pub mod khi;
 pub mod lattice;
 pub mod shear;
 pub mod shock_tube;
 pub mod two_layer;
 
+pub use damping::Damping;
+pub use density_step::{DensityStep, StepLattice};
 pub use lattice::lattice;
 pub use shear::shear_layer;
 pub use shock_tube::{L1, ShockTube, l1_errors, l1_errors_within};

@@ -162,3 +162,104 @@ fn shear_layer_is_a_scene() {
     let dense = scene.particles.tag.iter().filter(|&&t| t == 1).count();
     assert_eq!(dense, 64 * 32);
 }
+
+/// The Fig. 1 density step: the dense slab holds R times the light number density (exactly, by
+/// construction: 1-D spacing Δ_l/R, 2-D Δ_x Δ_y = Δ_l²/R), both slabs about 32 Δ_l thick, every
+/// particle of the light mass ρ_l Δ_l^D at its layer's P₀; other dimensions and bad parameters
+/// are typed errors.
+#[test]
+fn density_step_has_the_stated_layers() {
+    use gsph::scene::DensityStep;
+    for ratio in [2.0, 10.0] {
+        let step = DensityStep::cin10(ratio, 17);
+        let one = step.lattice::<1>().unwrap();
+        let two = step.lattice::<2>().unwrap();
+        let dx = 1.0 / 17.0;
+        assert_eq!(one.dx_l, dx);
+        let len = one.hi[0] - one.lo[0];
+        // Mass of the box against R T_d + T_l (per unit width).
+        let t_d = one.x_a;
+        let t_l = len - t_d;
+        assert!((t_l / (32.0 * dx) - 1.0).abs() < 1e-14);
+        assert!((t_d / t_l - 1.0).abs() < 0.5 / (32.0 * ratio));
+        for (m, n, width) in [
+            (one.m, one.x.len(), 1.0),
+            (two.m, two.x.len(), two.hi[1] - two.lo[1]),
+        ] {
+            let mass = m * n as f64;
+            let expected = (ratio * t_d + t_l) * width;
+            assert!((mass / expected - 1.0).abs() < 1e-12, "R = {ratio}: {mass}");
+        }
+        let scene = step.scene::<f64, 2>(1.5).unwrap();
+        let p = &scene.particles;
+        for i in 0..p.len() {
+            let rho = two.rho[i];
+            assert_eq!(rho, if two.x[i][0] < t_d { ratio } else { 1.0 });
+            assert!((scene.eos.pressure(rho, p.u[i]) - 1.0).abs() < 1e-15);
+            assert_eq!(p.h[i], 1.5 * (two.m / rho).sqrt());
+            assert_eq!(p.v[i].norm(), 0.0);
+        }
+    }
+    let bad = |s: DensityStep| s.lattice::<2>().err();
+    assert!(matches!(
+        DensityStep::cin10(2.0, 17).lattice::<3>().err(),
+        Some(gsph::Error::InvalidParameter { name: "dim", .. })
+    ));
+    assert!(matches!(
+        bad(DensityStep::cin10(0.5, 17)),
+        Some(gsph::Error::InvalidParameter { name: "ratio", .. })
+    ));
+    assert!(matches!(
+        bad(DensityStep::cin10(f64::NAN, 17)),
+        Some(gsph::Error::InvalidParameter { name: "ratio", .. })
+    ));
+    assert!(matches!(
+        bad(DensityStep::cin10(2.0, 0)),
+        Some(gsph::Error::InvalidParameter {
+            name: "columns",
+            ..
+        })
+    ));
+}
+
+/// The Fig. 2 damping scene: Eqs. 19 and 20 agree in ξ_y at the interface and vanish at the
+/// walls; twice the number density below with equal masses filling the box; the layers at the
+/// uniform pressure 1/γ.
+#[test]
+fn damping_scene_has_the_stated_layers() {
+    use gsph::scene::Damping;
+    let d = Damping::cin10();
+    let l = Damping::L;
+    for x in [-1.0, 0.0, 0.3, 1.2] {
+        let (_, up) = d.displacement(x, 0.0, true);
+        let (_, lo) = d.displacement(x, 0.0, false);
+        assert!((up - lo).abs() < 1e-15);
+        assert!(d.displacement(x, l, true).1.abs() < 1e-15);
+        assert!(d.displacement(x, -l, false).1.abs() < 1e-15);
+    }
+    let lay = Damping::layout(40);
+    assert_eq!((lay.a, lay.b, lay.c, lay.d), (40, 21, 56, 30));
+    let scene = d.scene::<f64>(40, 1.5).unwrap();
+    let p = &scene.particles;
+    assert_eq!(p.len(), 2520);
+    let box_mass = (Damping::RHO_UPPER + Damping::RHO_LOWER) * (2.0 * l) * l;
+    let mass: f64 = p.m.iter().sum();
+    assert!((mass / box_mass - 1.0).abs() < 1e-12);
+    let upper = lay.a * lay.b;
+    for i in 0..p.len() {
+        assert_eq!(p.tag[i] as usize, i);
+        let rho = if i < upper {
+            Damping::RHO_UPPER
+        } else {
+            Damping::RHO_LOWER
+        };
+        let pressure = scene.eos.pressure(rho, p.u[i]);
+        assert!((pressure * Damping::GAMMA - 1.0).abs() < 1e-15);
+        // Inside the walls.
+        assert!(p.x[i][1].abs() <= l);
+    }
+    assert_eq!(
+        scene.domain.boundary(),
+        [Boundary::Periodic, Boundary::Mirror]
+    );
+}

@@ -2,18 +2,17 @@
 //! one force evaluation per scheme; the only place of the figure that names schemes.
 
 use gsph::nalgebra::SVector;
+use gsph::scene::DensityStep;
 use gsph::select::SchemeSpec;
-use gsph::{Boundary, Domain, IdealGas, Particles, RunConfig};
+use gsph::{IdealGas, RunConfig};
 
 use super::analysis::{Profile, analyse};
-use super::{Case, Config, GAMMA, P0, SCHEMES, SLAB_ROWS};
+use super::{Case, Config, GAMMA, P0, SCHEMES};
 use crate::error::{Error, Result};
 
-/// A built scene (positions, masses, lattice row of each particle, box).
+/// The lattice of a step as the analysis reads it (positions, lattice row of each particle, box).
 pub(super) struct Scene<const D: usize> {
     pub(super) x: Vec<SVector<f64, D>>,
-    pub(super) m: f64,
-    pub(super) rho0: Vec<f64>,
     pub(super) row: Vec<u32>,
     /// x coordinate of each row.
     pub(super) row_x: Vec<f64>,
@@ -25,60 +24,24 @@ pub(super) struct Scene<const D: usize> {
     pub(super) dx_l: f64,
 }
 
-fn build_scene<const D: usize>(case: &Case) -> Scene<D> {
-    let a = case.a;
-    let r = case.ratio;
-    let dx_l = 1.0 / a as f64;
-    let n_l = SLAB_ROWS; // light rows: T_l = 32 Δ_l
-    let (dx_d, ny_l, ny_d, width) = if D == 1 {
-        (dx_l / r, 1usize, 1usize, 1.0)
-    } else {
-        let c = ((r.sqrt() * a as f64).round() as usize).max(1);
-        let dy_d = 1.0 / c as f64;
-        (dx_l * dx_l / (r * dy_d), a, c, 1.0)
-    };
-    let n_d = (SLAB_ROWS as f64 * dx_l / dx_d).round() as usize; // dense rows: T_d ≈ T_l
-    let t_d = n_d as f64 * dx_d;
-    let t_l = n_l as f64 * dx_l;
-    let m = if D == 1 { dx_l } else { dx_l * dx_l }; // ρ_l = 1
-    let mut x = Vec::new();
-    let mut row = Vec::new();
-    let mut row_x = Vec::new();
-    let mut rho0 = Vec::new();
-    let mut push_rows = |n_rows: usize, dx: f64, x0: f64, ny: usize, rho: f64| {
-        for k in 0..n_rows {
-            let xr = x0 + (k as f64 + 0.5) * dx;
-            let id = row_x.len() as u32;
-            row_x.push(xr);
-            for jy in 0..ny {
-                let mut p = SVector::<f64, D>::zeros();
-                p[0] = xr;
-                if D == 2 {
-                    p[1] = (jy as f64 + 0.5) * width / ny as f64;
-                }
-                x.push(p);
-                row.push(id);
-                rho0.push(rho);
-            }
-        }
-    };
-    push_rows(n_d, dx_d, 0.0, ny_d, r);
-    push_rows(n_l, dx_l, t_d, ny_l, 1.0);
-    let lo = SVector::<f64, D>::zeros();
-    let mut hi = SVector::<f64, D>::repeat(width);
-    hi[0] = t_d + t_l;
-    Scene {
-        x,
-        m,
-        rho0,
-        row,
-        row_x,
-        lo,
-        hi,
-        x_a: t_d,
+/// The density step of `case`: [`DensityStep::cin10`], with [`super::SLAB_ROWS`] light rows,
+/// γ = [`GAMMA`] and P₀ = [`P0`].
+fn step(case: &Case) -> DensityStep {
+    DensityStep::cin10(case.ratio, case.a)
+}
+
+fn build_scene<const D: usize>(case: &Case) -> Result<Scene<D>> {
+    let lat = step(case).lattice::<D>()?;
+    Ok(Scene {
+        x: lat.x,
+        row: lat.row,
+        row_x: lat.row_x,
+        lo: lat.lo,
+        hi: lat.hi,
+        x_a: lat.x_a,
         rho_l: 1.0,
-        dx_l,
-    }
+        dx_l: lat.dx_l,
+    })
 }
 
 /// What one scheme computed on the scene: accelerations and the particles' state.
@@ -93,37 +56,18 @@ pub(super) struct Raw<const D: usize> {
     pub(super) p_dev: f64,
 }
 
-/// One force evaluation of `spec` on the scene, with u_i iterated until every P_i = P0.
-fn evaluate<const D: usize>(spec: &SchemeSpec, sc: &Scene<D>) -> Result<Raw<D>> {
+/// One force evaluation of `spec` on the scene of `case`, with u_i iterated until every
+/// P_i = P0.
+fn evaluate<const D: usize>(spec: &SchemeSpec, case: &Case) -> Result<Raw<D>> {
     let eta = spec.eta(D);
     let eos = IdealGas::new(GAMMA)?;
-    let n = sc.x.len();
-    let h0: Vec<f64> = sc
-        .rho0
-        .iter()
-        .map(|&rho| eta * (sc.m / rho).powf(1.0 / D as f64))
-        .collect();
-    let u: Vec<f64> = sc.rho0.iter().map(|&rho| eos.energy(rho, P0)).collect();
-    let particles = Particles::new(gsph::ParticleInit {
-        x: sc.x.clone(),
-        v: vec![SVector::zeros(); n],
-        m: vec![sc.m; n],
-        u,
-        h: h0,
-    })?;
-    let domain = Domain::new(sc.lo, sc.hi, [Boundary::Periodic; D])?;
+    let scene = step(case).scene::<f64, D>(eta)?;
+    let n = scene.particles.len();
     let config = RunConfig {
         sort_every: 0,
         ..RunConfig::default()
     };
-    let mut sim = spec.simulation(
-        gsph::Scene {
-            domain,
-            eos,
-            particles,
-        },
-        config,
-    )?;
+    let mut sim = spec.simulation(scene, config)?;
     let name = sim.scheme_name();
     // Densities, then u_i = P0/((γ−1)ρ_i) until every P_i = P0 (h converges at once).
     let mut p_dev = f64::INFINITY;
@@ -157,8 +101,8 @@ fn evaluate<const D: usize>(spec: &SchemeSpec, sc: &Scene<D>) -> Result<Raw<D>> 
 }
 
 fn run_dim<const D: usize>(name: &str, case: Case) -> Result<Profile> {
-    let scene = build_scene::<D>(&case);
-    let mut raw = evaluate(&crate::variants::parse(name)?, &scene)?;
+    let scene = build_scene::<D>(&case)?;
+    let mut raw = evaluate::<D>(&crate::variants::parse(name)?, &case)?;
     raw.name = label(name)?;
     Ok(analyse(case, &scene, &raw))
 }
@@ -203,7 +147,19 @@ pub fn labels() -> Vec<String> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::SLAB_ROWS;
     use super::*;
+
+    /// The library's step is the one this figure documents.
+    #[test]
+    fn library_step_has_the_figure_parameters() {
+        let s = step(&Case {
+            dim: 2,
+            ratio: 2.0,
+            a: 17,
+        });
+        assert_eq!((s.slab_rows, s.gamma, s.pressure), (SLAB_ROWS, GAMMA, P0));
+    }
 
     /// Rows and outputs match profiles by name: every scheme of both figures must be written in
     /// its canonical form, the name its spec prints.

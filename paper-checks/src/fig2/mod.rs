@@ -82,15 +82,17 @@ pub use scene::{
     run_named,
 };
 
+/// The scene of §3.2 ([`gsph::scene::damping`]).
+pub const DAMPING: gsph::scene::Damping = gsph::scene::Damping::cin10();
 /// γ of the paper's tests.
-pub const GAMMA: f64 = 5.0 / 3.0;
+pub const GAMMA: f64 = gsph::scene::Damping::GAMMA;
 /// Perturbation amplitude A and wavenumber κ (§3.2).
-pub const AMPLITUDE: f64 = 0.01 * std::f64::consts::PI;
-pub const KAPPA: f64 = 2.0;
+pub const AMPLITUDE: f64 = DAMPING.amplitude;
+pub const KAPPA: f64 = DAMPING.kappa;
 /// L_x = L_y = π/2.
-pub const L: f64 = std::f64::consts::FRAC_PI_2;
+pub const L: f64 = gsph::scene::Damping::L;
 /// Sound crossing time of the upper layer, L_y / c_u.
-pub const T_SC: f64 = std::f64::consts::FRAC_PI_2;
+pub const T_SC: f64 = gsph::scene::Damping::T_SC;
 /// Snapshot times of the paper's Fig. 2, in t_sc.
 pub const SNAPSHOTS: [f64; 4] = [0.0, 1.3, 2.7, 4.0];
 /// Default resolution (upper-layer columns) of the tests and of the main job.
