@@ -19,24 +19,25 @@ mod cli;
 
 use std::time::Instant;
 
+use clap::Parser;
+
 use gsph::select::SchemeSpec;
 use gsph::timing::task_times;
 use gsph::{Real, RunConfig};
 
-const HELP: &str = "\
-Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step
-
-Options:
-{scheme}
-  --nx <side>                       lattice side, N = nx^2 particles (default 100; >= 16)
-  --steps <k>                       timed steps after one untimed warm-up step (default 20)
-  --precision f32|f64               floating-point type (default f64)
-  --threads <k>                     rayon threads (default: all cores)
-  --json                            print one JSON object instead of text
-  --help                            this text";
-
+/// Smooth shear layer of McNally et al. (2012) in a periodic unit box: cost per particle-step.
+#[derive(Debug, Parser)]
+#[command(name = "shear")]
 struct Opts {
+    #[command(flatten)]
+    common: cli::Common,
+
+    /// Lattice side, N = nx² particles (at least 16).
+    #[arg(long, value_name = "SIDE", default_value_t = 100)]
     nx: usize,
+
+    /// Timed steps after one untimed warm-up step.
+    #[arg(long, value_name = "K", default_value_t = 20)]
     steps: u64,
 }
 
@@ -98,16 +99,9 @@ fn main() {
 }
 
 fn real_main() -> Result<(), String> {
-    let args = cli::Args::parse(
-        &["scheme", "nx", "steps", "precision", "threads"],
-        &["json", "help"],
-    )?;
-    if args.flag("help") {
-        println!("{}", HELP.replace("{scheme}", cli::SCHEME_HELP));
-        return Ok(());
-    }
-    let spec: SchemeSpec = args.scheme()?;
-    let nx: usize = args.get("nx", 100)?;
+    let opts = Opts::parse();
+    let spec = opts.common.scheme;
+    let nx = opts.nx;
     // The force loop of I02 GSPH reaches 3√2 η Δx ≈ 6.4 Δx; a periodic axis must be longer
     // than twice that.
     if nx < 16 {
@@ -120,17 +114,13 @@ fn real_main() -> Result<(), String> {
             "--nx {nx}: at most 11585 (N = nx^2 must stay below 2^27 particles)"
         ));
     }
-    let steps: u64 = args.get("steps", 20)?;
-    if steps == 0 {
+    if opts.steps == 0 {
         return Err("--steps 0: need at least one timed step".into());
     }
-    let precision: String = args.get("precision", "f64".to_string())?;
-    let threads: usize = args.get("threads", 0)?;
-    let opts = Opts { nx, steps };
-    let report = cli::with_threads(threads, || match precision.as_str() {
-        "f64" => run::<f64>(&spec, &opts),
-        "f32" => run::<f32>(&spec, &opts),
-        p => Err(format!("--precision {p}: expected f32 or f64")),
+    let precision = opts.common.precision.as_str();
+    let report = cli::with_threads(opts.common.threads, || match opts.common.precision {
+        cli::Precision::F64 => run::<f64>(&spec, &opts),
+        cli::Precision::F32 => run::<f32>(&spec, &opts),
     })??;
     let pps = report.n as f64 * report.steps as f64 / report.wall;
     let us = 1e6 / pps;
@@ -158,7 +148,7 @@ fn real_main() -> Result<(), String> {
         .collect::<Vec<_>>()
         .join(",");
     let cpu_json = format!("{cpu_json},\"us_per_particle_step_by_phase\":{{{phase_json}}}");
-    if args.flag("json") {
+    if opts.common.json {
         println!(
             "{{\"scene\":\"shear\",\"scheme\":\"{spec}\",\"name\":\"{}\",\"precision\":\"{precision}\",\"threads\":{},\"nx\":{nx},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu_json}}}",
             report.name,

@@ -9,27 +9,34 @@ mod cli;
 use std::io::Write;
 use std::time::Instant;
 
+use clap::Parser;
+
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::SchemeSpec;
 use gsph::{Real, RunConfig};
 
-const HELP: &str = "\
-Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, gamma = 1.4)
-
-Options:
-{scheme}
-  --n <particles>                   all particles, equal masses (default 900)
-  --dim 1|2                         1-D tube or 2-D strip (default 1)
-  --precision f32|f64               floating-point type (default f64)
-  --threads <k>                     rayon threads (default: all cores)
-  --t-end <t>                       end time (default 0.2; at most 0.28 before waves reach the walls)
-  --csv <path>                      write x, rho, u, p, m, rho_exact, u_exact, p_exact per particle
-  --json                            print one JSON object instead of text
-  --help                            this text";
-
+/// Sod shock tube (x in [-0.5, 0.5], interface at 0, mirror walls, γ = 1.4): L1 errors, cost,
+/// and a CSV profile.
+#[derive(Debug, Parser)]
+#[command(name = "sod")]
 struct Opts {
+    #[command(flatten)]
+    common: cli::Common,
+
+    /// All particles, equal masses.
+    #[arg(long, value_name = "PARTICLES", default_value_t = 900)]
     n: usize,
+
+    /// 1-D tube or 2-D strip.
+    #[arg(long, value_name = "D", default_value_t = 1)]
+    dim: usize,
+
+    /// End time, in (0, 0.28] (before the waves reach the walls).
+    #[arg(long, value_name = "T", default_value_t = 0.2)]
     t_end: f64,
+
+    /// Write x, rho, u, p, m, rho_exact, u_exact, p_exact per particle.
+    #[arg(long, value_name = "PATH")]
     csv: Option<String>,
 }
 
@@ -106,38 +113,22 @@ fn main() {
 }
 
 fn real_main() -> Result<(), String> {
-    let args = cli::Args::parse(
-        &["scheme", "n", "dim", "precision", "threads", "t-end", "csv"],
-        &["json", "help"],
-    )?;
-    if args.flag("help") {
-        println!("{}", HELP.replace("{scheme}", cli::SCHEME_HELP));
-        return Ok(());
-    }
-    let spec: SchemeSpec = args.scheme()?;
-    let n: usize = args.get("n", 900)?;
-    let dim: usize = args.get("dim", 1)?;
-    let precision: String = args.get("precision", "f64".to_string())?;
-    let threads: usize = args.get("threads", 0)?;
-    let t_end: f64 = args.get("t-end", 0.2)?;
+    let opts = Opts::parse();
+    let spec = opts.common.scheme;
+    let (dim, t_end) = (opts.dim, opts.t_end);
+    let precision = opts.common.precision.as_str();
     if !(t_end > 0.0 && t_end <= 0.28) {
         return Err(format!("--t-end {t_end}: must lie in (0, 0.28]"));
     }
-    let opts = Opts {
-        n,
-        t_end,
-        csv: args.opt("csv").map(String::from),
-    };
-    let report = cli::with_threads(threads, || match (dim, precision.as_str()) {
-        (1, "f64") => run::<f64, 1>(&spec, &opts),
-        (1, "f32") => run::<f32, 1>(&spec, &opts),
-        (2, "f64") => run::<f64, 2>(&spec, &opts),
-        (2, "f32") => run::<f32, 2>(&spec, &opts),
-        (1 | 2, p) => Err(format!("--precision {p}: expected f32 or f64")),
+    let report = cli::with_threads(opts.common.threads, || match (dim, opts.common.precision) {
+        (1, cli::Precision::F64) => run::<f64, 1>(&spec, &opts),
+        (1, cli::Precision::F32) => run::<f32, 1>(&spec, &opts),
+        (2, cli::Precision::F64) => run::<f64, 2>(&spec, &opts),
+        (2, cli::Precision::F32) => run::<f32, 2>(&spec, &opts),
         (d, _) => Err(format!("--dim {d}: expected 1 or 2")),
     })??;
     let pps = report.n as f64 * report.steps as f64 / report.wall;
-    if args.flag("json") {
+    if opts.common.json {
         println!(
             "{{\"scheme\":\"{spec}\",\"name\":\"{}\",\"dim\":{dim},\"precision\":\"{precision}\",\"n\":{},\"steps\":{},\"t_end\":{t_end},\"l1_rho\":{:e},\"l1_u\":{:e},\"l1_p\":{:e},\"wall_s\":{:.6},\"particle_steps_per_s\":{:.1},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}}}",
             report.name,
