@@ -176,20 +176,34 @@ fn density_step_has_the_stated_layers() {
         let two = step.lattice::<2>().unwrap();
         let dx = 1.0 / 17.0;
         assert_eq!(one.dx_l, dx);
-        let len = one.hi[0] - one.lo[0];
-        // Mass of the box against R T_d + T_l (per unit width).
-        let t_d = one.x_a;
-        let t_l = len - t_d;
-        assert!((t_l / (32.0 * dx) - 1.0).abs() < 1e-14);
-        assert!((t_d / t_l - 1.0).abs() < 0.5 / (32.0 * ratio));
-        for (m, n, width) in [
-            (one.m, one.x.len(), 1.0),
-            (two.m, two.x.len(), two.hi[1] - two.lo[1]),
+        // Per lattice: the light slab 32 Δ_l thick, the dense slab within half a dense row of
+        // it, and the mass of the box R T_d + T_l per unit width.
+        for (m, n, width, x_a, len, dx_d) in [
+            (
+                one.m,
+                one.x.len(),
+                1.0,
+                one.x_a,
+                one.hi[0],
+                one.row_x[1] - one.row_x[0],
+            ),
+            (
+                two.m,
+                two.x.len(),
+                two.hi[1] - two.lo[1],
+                two.x_a,
+                two.hi[0],
+                two.row_x[1] - two.row_x[0],
+            ),
         ] {
+            let (t_d, t_l) = (x_a, len - x_a);
+            assert!((t_l / (32.0 * dx) - 1.0).abs() < 1e-14);
+            assert!((t_d - t_l).abs() <= 0.5 * dx_d * (1.0 + 1e-12));
             let mass = m * n as f64;
             let expected = (ratio * t_d + t_l) * width;
             assert!((mass / expected - 1.0).abs() < 1e-12, "R = {ratio}: {mass}");
         }
+        let t_d = two.x_a;
         let scene = step.scene::<f64, 2>(1.5).unwrap();
         let p = &scene.particles;
         for i in 0..p.len() {
