@@ -6,6 +6,8 @@
 //! expects.
 
 pub mod blob;
+pub mod damping;
+pub mod density_step;
 pub mod glass;
 pub mod khi;
 pub mod lattice;
@@ -13,6 +15,8 @@ pub mod shear;
 pub mod shock_tube;
 pub mod two_layer;
 
+pub use damping::Damping;
+pub use density_step::{DensityStep, StepLattice};
 pub use lattice::lattice;
 pub use shear::shear_layer;
 pub use shock_tube::{L1, ShockTube, l1_errors, l1_errors_within};
