@@ -154,6 +154,15 @@ pub enum KernelScale {
     Sqrt2,
 }
 
+/// The floating-point type of a run chosen at run time: [`SchemeSpec::simulation`] is generic
+/// over it, and a program picks `f32` or `f64` by this name (`"f32"`, `"f64"`, as
+/// [`crate::Real::NAME`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Precision {
+    F32,
+    F64,
+}
+
 /// Order of I02 GSPH, with the limiter of the second-order reconstruction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum GsphOrder {
@@ -369,6 +378,10 @@ kind_tables!(LimiterKind, "limiter", "minmod, mc, vanleer or unlimited", [
 kind_tables!(KernelScale, "value of sigma", "1 or sqrt2", [
     One => "1",
     Sqrt2 => "sqrt2",
+]);
+kind_tables!(Precision, "precision", "f32 or f64", [
+    F32 => "f32",
+    F64 => "f64",
 ]);
 
 impl FromStr for Family {

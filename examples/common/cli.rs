@@ -1,25 +1,9 @@
 //! The command-line options shared by the examples (clap), and a thread pool to run them on.
 #![allow(dead_code)]
 
-use clap::{Args, ValueEnum};
+use clap::Args;
+pub use gsph::select::Precision;
 use gsph::select::SchemeSpec;
-
-/// Floating-point type of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Precision {
-    F32,
-    F64,
-}
-
-impl Precision {
-    /// `"f32"` or `"f64"`, as printed.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
-        }
-    }
-}
 
 /// The options every example takes.
 #[derive(Debug, Args)]
@@ -31,8 +15,8 @@ pub struct Common {
     #[arg(long, value_name = "SPEC", default_value = "gsph2/exact/linear/minmod")]
     pub scheme: SchemeSpec,
 
-    /// Floating-point type.
-    #[arg(long, value_enum, default_value = "f64")]
+    /// Floating-point type: f32 or f64.
+    #[arg(long, default_value = "f64")]
     pub precision: Precision,
 
     /// Rayon threads, 0 for all cores.

@@ -46,8 +46,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "SPEC")]
     pub scheme: Option<String>,
 
-    /// Floating-point type [default: f64].
-    #[arg(long, value_enum)]
+    /// Floating-point type: f32 or f64 [default: f64].
+    #[arg(long, value_name = "TYPE")]
     pub precision: Option<Precision>,
 
     /// Dimension: 1, 2 or 3 for shock tubes, 1 or 2 for the density steps [default: 1]; the
@@ -55,7 +55,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "D")]
     pub dim: Option<usize>,
 
-    /// Shock tubes: about this many particles in all, at least 18 [default: 400].
+    /// Shock tubes: about this many particles in all, at least 18 [default: 400]. Blob:
+    /// particles of its glass tile (side 4 in the wind), at least 64 [default: 256; the paper's
+    /// resolution is 3910].
     #[arg(long, value_name = "N")]
     pub n: Option<usize>,
 

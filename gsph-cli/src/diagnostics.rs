@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use gsph::diagnostics::totals;
 use gsph::scene::ShockTube;
+use gsph::scene::blob::Blob;
 use gsph::{Particles, Real};
 
 use crate::Error;
@@ -31,6 +32,8 @@ pub enum Metric {
     /// The largest speed max |v_i|, zero in the exact solution of a scene at rest in pressure
     /// equilibrium (the density steps).
     MaxSpeed,
+    /// The cloud fraction of Agertz et al. (2007) ([`Blob::cloud_fraction`]).
+    CloudFraction(Blob),
 }
 
 impl Metric {
@@ -40,6 +43,7 @@ impl Metric {
             Metric::L1Rho(_) => "l1_rho",
             Metric::ModeAmplitude { .. } => "mode_amplitude",
             Metric::MaxSpeed => "max_speed",
+            Metric::CloudFraction(_) => "cloud_fraction",
         }
     }
 
@@ -47,6 +51,7 @@ impl Metric {
     pub fn value<T: Real, const D: usize>(&self, p: &Particles<T, D>, t: f64) -> f64 {
         match self {
             Metric::L1Rho(tube) => tube.l1_errors(p, t).rho,
+            Metric::CloudFraction(blob) => blob.cloud_fraction(p),
             Metric::ModeAmplitude { k, interfaces } => {
                 if D < 2 {
                     return f64::NAN;

@@ -13,8 +13,10 @@ use std::path::{Path, PathBuf};
 use clap::ValueEnum;
 use gsph::RunConfig;
 use gsph::riemann::State;
+use gsph::scene::blob::Blob;
 use gsph::scene::khi::Khi;
 use gsph::scene::{Damping, DensityStep, ShockTube};
+pub use gsph::select::Precision;
 use gsph::select::SchemeSpec;
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +79,10 @@ pub enum SceneName {
     #[serde(rename = "damping")]
     #[value(name = "damping")]
     Damping,
+    /// Their §4.4 (Fig. 7) blob test: a blob of density 10 in a Mach 5 wind, made of a glass.
+    #[serde(rename = "blob")]
+    #[value(name = "blob")]
+    Blob,
 }
 
 impl SceneName {
@@ -97,6 +103,7 @@ impl SceneName {
             SceneName::Step1to2 => "step-1to2",
             SceneName::Step1to10 => "step-1to10",
             SceneName::Damping => "damping",
+            SceneName::Blob => "blob",
         }
     }
 
@@ -143,21 +150,28 @@ impl fmt::Display for SceneName {
     }
 }
 
-/// Floating-point type of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Precision {
-    F32,
-    F64,
-}
+/// Serde for an optional library value through its `Display` and `FromStr` (the spellings of
+/// [`gsph::select`]).
+mod as_text {
+    use std::fmt::Display;
+    use std::str::FromStr;
 
-impl Precision {
-    /// `"f32"` or `"f64"`, as [`gsph::Real::NAME`].
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
+    use serde::{Deserialize, Deserializer, Serializer, de};
+
+    pub fn serialize<S: Serializer, T: Display>(v: &Option<T>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(v) => s.collect_str(v),
+            None => s.serialize_none(),
         }
+    }
+
+    pub fn deserialize<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: FromStr<Err: Display>,
+    {
+        let text = String::deserialize(d)?;
+        text.parse().map(Some).map_err(de::Error::custom)
     }
 }
 
@@ -180,7 +194,7 @@ pub struct Params {
     pub scene: Option<SceneName>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub scheme: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, with = "as_text", skip_serializing_if = "Option::is_none")]
     pub precision: Option<Precision>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dim: Option<usize>,
@@ -398,24 +412,29 @@ impl Params {
         let not_for = |key: &'static str, what: &str| -> Result<(), ParamError> {
             err(key, format!("{what}, not to the {scene} scene"))
         };
-        let resolution = if tube_scene {
+        let resolution = if tube_scene || scene == SceneName::Blob {
             if self.nx.is_some() {
                 not_for(
                     "nx",
                     "applies to the shear, KHI, step and damping scenes (lattice columns)",
                 )?;
             }
-            let n = self.n.unwrap_or(400);
-            if n < 18 {
-                return err(
-                    "n",
-                    format!("{n}: a shock tube needs at least 18 particles"),
-                );
+            let (default, least, what) = if tube_scene {
+                (400, 18, "a shock tube needs")
+            } else {
+                (256, 64, "the blob's glass tile needs")
+            };
+            let n = self.n.unwrap_or(default);
+            if n < least {
+                return err("n", format!("{n}: {what} at least {least} particles"));
             }
             Resolution::Particles(n)
         } else {
             if self.n.is_some() {
-                not_for("n", "applies to shock tubes (particle count); use nx")?;
+                not_for(
+                    "n",
+                    "applies to shock tubes (particle count) and the blob (particles of its glass tile); use nx",
+                )?;
             }
             let nx = self.nx.unwrap_or(match scene {
                 SceneName::Damping => 40,
@@ -577,13 +596,14 @@ fn positive(key: &'static str, value: f64) -> Result<(), ParamError> {
 /// End times: Toro's (2009, Table 4.1) for his tests, 0.2 for Sod and other tubes, one time unit
 /// for the shear layer, 2 τ_KH for the KHI scenes, the sound crossing time of the light slab
 /// ([`DensityStep::crossing_time`]) for the density steps, 4 t_sc (their Fig. 2) for the
-/// damping test.
+/// damping test, 8 τ_cc = 2.5 τ_KH,blob (their Fig. 7) for the blob.
 fn default_t_end(scene: SceneName, resolution: Resolution) -> f64 {
     if let (Some(ratio), Resolution::Columns(nx)) = (scene.step_ratio(), resolution) {
         return DensityStep::cin10(ratio, nx).crossing_time();
     }
     match scene {
         SceneName::Damping => 4.0 * Damping::T_SC,
+        SceneName::Blob => 8.0 * Blob::cin10().tau_cc(),
         SceneName::Sod | SceneName::Tube => 0.2,
         SceneName::Toro1 => 0.25,
         SceneName::Toro2 => 0.15,

@@ -15,6 +15,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+use gsph::scene::blob::Blob;
+use gsph::scene::glass::{Glass, GlassConfig};
 use gsph::scene::{Damping, DensityStep, shear_layer};
 use gsph::{DynSimulation, Real, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -203,6 +205,12 @@ pub fn build_scene<T: Real, const D: usize>(
             interfaces: vec![0.0],
         };
         return Ok((planar(scene)?, metric));
+    }
+    if r.scene == SceneName::Blob {
+        let blob = Blob::cin10();
+        let glass = Glass::<2>::generate(&GlassConfig::new(n)).map_err(Error::Setup)?;
+        let scene = blob.build::<T>(&glass, eta).map_err(Error::Setup)?;
+        return Ok((planar(scene)?, Metric::CloudFraction(blob)));
     }
     let khi = r.scene.khi().ok_or(ParamError {
         key: "scene",

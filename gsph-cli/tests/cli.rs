@@ -646,6 +646,10 @@ fn command_line_parses_into_params() {
         "khi-1to2",
         "khi-1to10",
         "khi-diagonal",
+        "step-1to2",
+        "step-1to10",
+        "damping",
+        "blob",
     ] {
         let cli = Cli::try_parse_from(["gsph", "run", scene]).unwrap();
         let Command::Run(args) = cli.command;
@@ -665,14 +669,15 @@ fn every_scene_runs() {
         (SceneName::Khi1to2, 16),
         (SceneName::Khi1to10, 16),
         (SceneName::KhiDiagonal, 16),
+        (SceneName::Blob, 64),
     ] {
         let dir = scratch(&format!("scene-{scene}"));
-        let tube = scene.is_tube();
+        let by_count = scene.is_tube() || scene == SceneName::Blob;
         let p = Params {
             scene: Some(scene),
             precision: Some(Precision::F32),
-            n: tube.then_some(res),
-            nx: (!tube).then_some(res),
+            n: by_count.then_some(res),
+            nx: (!by_count).then_some(res),
             max_steps: Some(2),
             quiet: Some(true),
             out: Some(dir.clone()),
@@ -885,4 +890,75 @@ fn fig_scene_parameters_name_the_key() {
     let file = Params::from_toml("scene = \"step-1to10\"\nnx = 20\n").unwrap();
     assert_eq!(file.scene, Some(SceneName::Step1to10));
     assert_eq!(file.nx, Some(20));
+}
+
+/// The blob of Fig. 7 from `gsph run`: the initial snapshot has the scene's stated state (wind
+/// at Mach 5 in the ambient, the blob at rest, u of the ambient and χ times less in the blob,
+/// pressure equilibrium to the glass's density scatter), the diagnostics carry the cloud
+/// fraction, and its parameters are checked by key.
+#[test]
+fn blob_scene_runs_with_its_stated_state() {
+    use gsph::scene::blob::Blob;
+    let dir = scratch("blob");
+    let p = Params {
+        scene: Some(SceneName::Blob),
+        scheme: Some("gsph2".into()),
+        n: Some(256),
+        max_steps: Some(2),
+        quiet: Some(true),
+        out: Some(dir.clone()),
+        ..Params::default()
+    };
+    let o = go(p, None).unwrap();
+    assert_eq!((o.status, o.step), (Status::StepLimit, 2));
+    let blob = Blob::cin10();
+    let snap = csv_columns(&dir.join(format!("{}.csv", snapshot::stem(0))));
+    let (p0, u_a) = (blob.pressure(), blob.u_ambient());
+    // Beyond the density support 3 h of the other fluid: h = 1.5 √(m/ρ), m = 16/256.
+    let support = |rho: f64| 3.0 * 1.5 * (16.0 / 256.0 / rho).sqrt();
+    let (r_in, r_out) = (blob.radius - support(blob.chi), blob.radius + support(1.0));
+    let (mut interior, mut worst) = (0, 0.0f64);
+    for (i, &tag) in snap["tag"].iter().enumerate() {
+        let inside = tag == 1.0;
+        let (vx, u) = if inside {
+            (0.0, u_a / blob.chi)
+        } else {
+            (blob.v_ambient(), u_a)
+        };
+        assert_eq!((snap["vx"][i], snap["vy"][i]), (vx, 0.0), "v of {i}");
+        assert!((snap["u"][i] / u - 1.0).abs() < 1e-6, "u of {i}");
+        let r = snap["x"][i].hypot(snap["y"][i]);
+        if r < r_in || r > r_out {
+            interior += 1;
+            worst = worst.max((snap["P"][i] / p0 - 1.0).abs());
+        }
+    }
+    // Three times the glass's rms density scatter (1 %) bounds it (measured 1.4 %).
+    assert!(
+        worst < 0.03,
+        "pressure off by {worst} of P0 away from the edge"
+    );
+    assert!(interior > snap["rho"].len() / 2);
+    let diag = csv_columns(&dir.join(DIAGNOSTICS));
+    let f0 = diag["cloud_fraction"][0];
+    assert!(f0 > 0.5 && f0 < 1.3, "initial cloud fraction {f0}");
+
+    let resolve = |args: &[&str]| {
+        let mut all = vec!["gsph", "run", "blob"];
+        all.extend_from_slice(args);
+        let Command::Run(a) = Cli::try_parse_from(all).unwrap().command;
+        a.params().resolve().map_err(|e| e.key)
+    };
+    let r = resolve(&[]).unwrap();
+    assert_eq!(
+        (r.dim, r.resolution, r.t_end),
+        (
+            2,
+            gsph_cli::params::Resolution::Particles(256),
+            8.0 * blob.tau_cc()
+        )
+    );
+    assert_eq!(resolve(&["--nx", "20"]).err(), Some("nx"));
+    assert_eq!(resolve(&["--n", "8"]).err(), Some("n"));
+    assert_eq!(resolve(&["--dim", "3"]).err(), Some("dim"));
 }

@@ -63,49 +63,11 @@ impl Damping {
         1.0 / Self::GAMMA
     }
 
-    /// The lattices for `nx` upper columns (4 if fewer): the upper layer `a = nx` columns × `b`
-    /// rows, the lower `c` × `d` with c d = 2 a b, minimising ln²(Δx/Δy)_upper +
-    /// ln²(Δx/Δy)_lower over 0.4 a ≤ b ≤ 0.625 a and a < c < 2a (Δx/Δy = 2b/a above, 2d/c
-    /// below); nx = 40 gives 40 × 21 above and 56 × 30 below, N = 2520.
+    /// The lattices for `nx` upper columns (4 if fewer): the most isotropic pair of aligned
+    /// lattices of equal particle mass in the 2L × L layers ([`TwoLayer::isotropic`] with χ = 2);
+    /// nx = 40 gives 40 × 21 above and 56 × 30 below, N = 2520.
     pub fn layout(nx: usize) -> TwoLayer {
-        let a = nx.max(4);
-        let mut best = (
-            f64::INFINITY,
-            TwoLayer {
-                a,
-                b: a / 2,
-                c: a,
-                d: a,
-                rows: Rows::Aligned,
-            },
-        );
-        let b_lo = ((0.8 * a as f64 / 2.0).floor() as usize).max(2);
-        let b_hi = (1.25 * a as f64 / 2.0).ceil() as usize;
-        for b in b_lo..=b_hi {
-            let target = 2 * a * b;
-            for c in (a + 1)..(2 * a) {
-                if !target.is_multiple_of(c) {
-                    continue;
-                }
-                let d = target / c;
-                let up = (2.0 * b as f64 / a as f64).ln();
-                let lo = (2.0 * d as f64 / c as f64).ln();
-                let score = up * up + lo * lo;
-                if score < best.0 - 1e-12 {
-                    best = (
-                        score,
-                        TwoLayer {
-                            a,
-                            b,
-                            c,
-                            d,
-                            rows: Rows::Aligned,
-                        },
-                    );
-                }
-            }
-        }
-        best.1
+        TwoLayer::isotropic(nx.max(4), 2.0 * Self::L, Self::L, 2, Rows::Aligned)
     }
 
     /// The displacement (ξ_x, ξ_y) of Eq. 19 (`upper`, y > 0) or Eq. 20 (lower) at the lattice

@@ -10,10 +10,12 @@
 //! order density → gradients (if needed) → time step → forces, once per step. Every loop is in
 //! gather form over flat neighbour lists (each particle sums its own terms), parallel with
 //! rayon and deterministic for any thread count. Downstream crates implement the trait for their
-//! own schemes (see `tests/all/custom_scheme.rs`).
+//! own schemes, or add per-particle physics to a built-in one with [`WithSource`] (see
+//! `tests/all/custom_scheme.rs`).
 
 pub mod gradients;
 pub mod gsph;
+pub mod source;
 pub mod standard;
 
 use nalgebra::SVector;
@@ -27,6 +29,7 @@ use crate::particles::Particles;
 use crate::real::Real;
 
 pub use gsph::{Gsph, Order};
+pub use source::{SourceTerm, WithSource};
 pub use standard::{StandardSph, Viscosity};
 
 /// Time integrator a scheme is written for (the driver, [`crate::Simulation`], implements both).

@@ -1,83 +1,150 @@
-//! A scheme defined outside the crate: proves that a downstream crate can implement
-//! `ForceScheme` (here by composing an existing scheme with a cooling term), and exercises the
-//! driver's handling of an unphysical state.
+//! Physics defined outside the crate: a kernel and a Riemann solver plugged into the built-in
+//! schemes, a source term added to a scheme with `WithSource` (cooling), a pair loop over the
+//! crate's neighbour lists, and the driver's handling of the unphysical state fast cooling
+//! reaches.
 
 use gsph::density::{HMode, compute_density};
-use gsph::kernel::{Gaussian, Kernel};
+use gsph::interpolant::{Linear, Point};
+use gsph::kernel::{CubicSpline, Gaussian, Kernel};
 use gsph::nalgebra::SVector;
 use gsph::neighbours::{Neighbours, Reach};
-use gsph::riemann::Exact;
-use gsph::scene::lattice;
-use gsph::scheme::{Ctx, Derivatives};
+use gsph::riemann::{Acoustic, Exact, RiemannFailure, RiemannSolver, Star, State};
+use gsph::scene::{ShockTube, lattice};
+use gsph::scheme::{Ctx, Derivatives, SourceTerm, WithSource};
 use gsph::{
-    Boundary, Domain, Error, ForceScheme, Gsph, IdealGas, Particles, Quantity, Result, RunConfig,
-    Simulation,
+    Boundary, Domain, Error, ForceScheme, Gsph, IdealGas, Order, Particles, Quantity, Result,
+    RunConfig, Simulation, StandardSph,
 };
 
-/// Any scheme plus optically thin cooling du/dt = −u/τ.
-struct Cooling<S> {
-    inner: S,
+/// Optically thin cooling du/dt = −u/τ, added to any scheme by [`WithSource`]; with `courant`
+/// set it also bounds the step by `courant · τ`.
+struct Cooling {
     tau: f64,
+    courant: Option<f64>,
 }
 
-impl<const D: usize, S: ForceScheme<f64, D>> ForceScheme<f64, D> for Cooling<S> {
-    type Workspace = S::Workspace;
+impl<const D: usize> SourceTerm<f64, D> for Cooling {
     fn name(&self) -> String {
-        format!("{}+cooling", self.inner.name())
+        "cooling".into()
     }
-    fn eta(&self) -> f64 {
-        self.inner.eta()
-    }
-    fn force_reach(&self) -> f64 {
-        self.inner.force_reach()
-    }
-    fn density(
+    fn add(
         &self,
-        ctx: &Ctx<'_, f64, D>,
-        p: &mut Particles<f64, D>,
-        nb: &mut Neighbours<f64, D>,
-        ws: &mut S::Workspace,
-    ) -> Result<()> {
-        self.inner.density(ctx, p, nb, ws)
-    }
-    fn needs_gradients(&self) -> bool {
-        self.inner.needs_gradients()
-    }
-    fn gradients(
-        &self,
-        ctx: &Ctx<'_, f64, D>,
+        _: &Ctx<'_, f64, D>,
         p: &Particles<f64, D>,
-        nb: &Neighbours<f64, D>,
-        ws: &mut S::Workspace,
-    ) -> Result<()> {
-        self.inner.gradients(ctx, p, nb, ws)
-    }
-    fn time_step(
-        &self,
-        ctx: &Ctx<'_, f64, D>,
-        p: &Particles<f64, D>,
-        nb: &Neighbours<f64, D>,
-        ws: &S::Workspace,
-    ) -> (f64, usize) {
-        self.inner.time_step(ctx, p, nb, ws)
-    }
-    fn integrator(&self) -> gsph::Integrator {
-        self.inner.integrator()
-    }
-    fn forces(
-        &self,
-        ctx: &Ctx<'_, f64, D>,
-        p: &Particles<f64, D>,
-        nb: &Neighbours<f64, D>,
-        ws: &mut S::Workspace,
         out: &mut Derivatives<f64, D>,
     ) -> Result<()> {
-        self.inner.forces(ctx, p, nb, ws, out)?;
         for (du, u) in out.du.iter_mut().zip(&p.u) {
             *du -= u / self.tau;
         }
         Ok(())
     }
+    fn time_step(&self, _: &Ctx<'_, f64, D>, p: &Particles<f64, D>) -> Option<(f64, usize)> {
+        // The cooling time u/|du/dt| = τ is every particle's: the lowest index is named.
+        let _ = p;
+        self.courant.map(|c| (c * self.tau, 0))
+    }
+}
+
+fn cooling(tau: f64) -> WithSource<Gsph<Gaussian, Point, Exact>, Cooling> {
+    WithSource::new(
+        Gsph::cw03(Gaussian, Exact::default(), 1.5),
+        Cooling { tau, courant: None },
+    )
+}
+
+/// The M4 cubic spline written out piece by piece, independently of [`CubicSpline`].
+#[derive(Clone, Copy)]
+struct M4;
+
+impl Kernel<f64> for M4 {
+    fn name(&self) -> &'static str {
+        "m4-downstream"
+    }
+    fn support(&self) -> f64 {
+        2.0
+    }
+    fn sigma(&self, dim: usize) -> f64 {
+        [
+            2.0 / 3.0,
+            10.0 / (7.0 * std::f64::consts::PI),
+            1.0 / std::f64::consts::PI,
+        ][dim - 1]
+    }
+    fn f(&self, q: f64, _: usize) -> f64 {
+        if q < 1.0 {
+            1.0 - 1.5 * q * q + 0.75 * q * q * q
+        } else if q < 2.0 {
+            0.25 * (2.0 - q).powi(3)
+        } else {
+            0.0
+        }
+    }
+    fn df(&self, q: f64, _: usize) -> f64 {
+        if q < 1.0 {
+            -3.0 * q + 2.25 * q * q
+        } else if q < 2.0 {
+            -0.75 * (2.0 - q).powi(2)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The linearised solver with impedance weights (Toro 2009, Eq. 9.28 with C_K = ρ_K c_K),
+/// written independently of [`Acoustic`].
+#[derive(Clone, Copy)]
+struct Linearised;
+
+impl RiemannSolver<f64> for Linearised {
+    fn name(&self) -> &'static str {
+        "linearised-downstream"
+    }
+    fn solve(
+        &self,
+        l: &State<f64>,
+        r: &State<f64>,
+        gamma: f64,
+    ) -> std::result::Result<Star<f64>, RiemannFailure> {
+        if !(l.p > 0.0 && r.p > 0.0 && l.rho > 0.0 && r.rho > 0.0) {
+            return Err(RiemannFailure::NonPhysicalInput);
+        }
+        let (zl, zr) = ((gamma * l.p * l.rho).sqrt(), (gamma * r.p * r.rho).sqrt());
+        let p = (zr * l.p + zl * r.p + zl * zr * (l.u - r.u)) / (zl + zr);
+        let u = (zl * l.u + zr * r.u + l.p - r.p) / (zl + zr);
+        Ok(Star { p: p.max(0.0), u })
+    }
+}
+
+/// Sod at t = 0.1 in 1-D with 300 particles: the density of every particle.
+fn sod_density<S: ForceScheme<f64, 1>>(scheme: S) -> Vec<f64> {
+    let tube = ShockTube::sod().scene::<f64, 1>(300, scheme.eta()).unwrap();
+    let mut sim = tube.into_simulation(scheme, RunConfig::default()).unwrap();
+    sim.run_until(0.1, |_| true).unwrap();
+    sim.particles().rho.clone()
+}
+
+fn max_relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x / y - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// A kernel and a solver defined outside the crate plug into the built-in schemes: written
+/// independently of the built-in M4 and linearised solver, they reproduce the built-ins' Sod
+/// run to round-off (the two differ only in the order of floating-point operations; measured
+/// 1.3e-14 for sph and 8.9e-15 for gsph2 after the run to t = 0.1).
+#[test]
+fn downstream_kernel_and_solver_reproduce_the_built_ins() {
+    let sph = max_relative_difference(
+        &sod_density(StandardSph::new(M4, 2.0)),
+        &sod_density(StandardSph::new(CubicSpline, 2.0)),
+    );
+    let gsph = max_relative_difference(
+        &sod_density(Gsph::i02(M4, Linear, Linearised, Order::Second, 2.0)),
+        &sod_density(Gsph::i02(CubicSpline, Linear, Acoustic, Order::Second, 2.0)),
+    );
+    assert!(sph < 1e-12 && gsph < 1e-12, "sph {sph:e}, gsph2 {gsph:e}");
 }
 
 fn uniform_box() -> (Domain<f64, 2>, Particles<f64, 2>) {
@@ -98,22 +165,25 @@ fn uniform_box() -> (Domain<f64, 2>, Particles<f64, 2>) {
     (domain, p)
 }
 
-/// In a uniform box at rest only the cooling acts: u_{n+1} = u_n (1 − Δt_n/τ) exactly.
-#[test]
-fn downstream_scheme_runs_with_the_driver() {
+type CoolingBox = Simulation<f64, 2, WithSource<Gsph<Gaussian, Point, Exact>, Cooling>>;
+
+/// The uniform box at rest with a cooling scheme.
+fn cooling_box(scheme: WithSource<Gsph<Gaussian, Point, Exact>, Cooling>) -> CoolingBox {
     let (domain, p) = uniform_box();
-    let scheme = Cooling {
-        inner: Gsph::cw03(Gaussian, Exact::default(), 1.5),
-        tau: 2.0,
-    };
-    let mut sim = Simulation::new(
+    Simulation::new(
         scheme,
         domain,
         IdealGas::new(5.0 / 3.0).unwrap(),
         p,
         RunConfig::default(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// In a uniform box at rest only the cooling acts: u_{n+1} = u_n (1 − Δt_n/τ) exactly.
+#[test]
+fn downstream_scheme_runs_with_the_driver() {
+    let mut sim = cooling_box(cooling(2.0));
     assert_eq!(
         ForceScheme::<f64, 2>::name(sim.scheme()),
         "cw03/exact/kernel=gaussian/eta=1.5+cooling"
@@ -135,19 +205,7 @@ fn downstream_scheme_runs_with_the_driver() {
 /// naming the quantity, the particle, the step and the time, and keeps the last good state.
 #[test]
 fn negative_pressure_stops_the_run_and_keeps_the_last_good_state() {
-    let (domain, p) = uniform_box();
-    let scheme = Cooling {
-        inner: Gsph::cw03(Gaussian, Exact::default(), 1.5),
-        tau: 1e-4,
-    };
-    let mut sim = Simulation::new(
-        scheme,
-        domain,
-        IdealGas::new(5.0 / 3.0).unwrap(),
-        p,
-        RunConfig::default(),
-    )
-    .unwrap();
+    let mut sim = cooling_box(cooling(1e-4));
     let before = sim.particles().clone();
     let err = sim.advance(1.0).unwrap_err();
     match err {
@@ -168,6 +226,31 @@ fn negative_pressure_stops_the_run_and_keeps_the_last_good_state() {
     assert_eq!(sim.particles().x, before.x);
     assert_eq!((sim.step(), sim.time()), (0, 0.0));
     assert!(err.to_string().contains("at step 0"), "{err}");
+}
+
+/// The same fast cooling with its step bounded by 0.1 τ: the driver takes the source's bound
+/// (dt = 0.1 τ, far below the hydrodynamic step) and u decays by (1 − 0.1) per step, exactly.
+#[test]
+fn a_source_time_step_bounds_the_step() {
+    let tau = 1e-4;
+    let mut scheme = cooling(tau);
+    scheme.source.courant = Some(0.1);
+    let mut sim = cooling_box(scheme);
+    for _ in 0..10 {
+        let info = sim.advance(1.0).unwrap();
+        assert!(
+            (info.dt / (0.1 * tau) - 1.0).abs() < 1e-12,
+            "dt = {:e}",
+            info.dt
+        );
+    }
+    let expected = 0.9f64.powi(10);
+    for &u in &sim.particles().u {
+        assert!(
+            (u / expected - 1.0).abs() < 1e-12,
+            "u = {u}, expected {expected}"
+        );
+    }
 }
 
 /// A downstream pair loop over the crate's lists: the pair view yields the neighbour, its image

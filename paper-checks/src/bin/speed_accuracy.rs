@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gsph::scene::{ShockTube, l1_errors};
-use gsph::select::{Family, SchemeSpec, SolverKind};
+use gsph::select::{Family, Precision, SchemeSpec, SolverKind};
 use gsph::timing::task_times;
 use gsph::{Real, RunConfig};
 use paper_checks::fig2;
@@ -55,21 +55,6 @@ Options:
   --help           this text";
 
 const T_END: f64 = 0.2;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Precision {
-    F32,
-    F64,
-}
-
-impl Precision {
-    fn as_str(self) -> &'static str {
-        match self {
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
-        }
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Variant {
