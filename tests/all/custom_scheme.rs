@@ -38,9 +38,8 @@ impl<const D: usize> SourceTerm<f64, D> for Cooling {
         }
         Ok(())
     }
-    fn time_step(&self, _: &Ctx<'_, f64, D>, p: &Particles<f64, D>) -> Option<(f64, usize)> {
+    fn time_step(&self, _: &Ctx<'_, f64, D>, _: &Particles<f64, D>) -> Option<(f64, usize)> {
         // The cooling time u/|du/dt| = τ is every particle's: the lowest index is named.
-        let _ = p;
         self.courant.map(|c| (c * self.tau, 0))
     }
 }
