@@ -4,7 +4,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{fig1, fig2, fig3, fig5, fig6, fig7};
+use crate::{fig1, fig2, fig3, fig5, fig6, fig7, stability};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,7 +58,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 7] = [
+pub static CHECKS: [Check; 8] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -95,6 +95,12 @@ pub static CHECKS: [Check; 7] = [
         name: "fig7",
         about: "blob test to 8 tau_cc: cloud fraction of I02 GSPH against standard SPH",
         run: |s, out| fig7::check(s.glass_n, out),
+    },
+    Check {
+        name: "stability",
+        about: "linear spectrum of a lattice at rest (faer; pairing chart kernel x eta),\n\
+                Toro's tests 1-5 for every scheme and solver, limiter oscillations at Sod",
+        run: |_, out| stability::check(&stability::Config::standard()?, out),
     },
 ];
 

@@ -20,6 +20,8 @@ pub enum Error {
     Plot(String),
     /// A bad command line or a bad argument of a check (resolution, dimension, end time).
     Usage(String),
+    /// An eigenvalue solver did not converge.
+    Eigen(faer::linalg::evd::EvdError),
 }
 
 /// `Result` with [`Error`].
@@ -43,6 +45,7 @@ impl fmt::Display for Error {
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
             Error::Plot(s) => write!(f, "plot error: {s}"),
             Error::Usage(s) => write!(f, "{s}"),
+            Error::Eigen(e) => write!(f, "eigenvalue solver: {e:?}"),
         }
     }
 }

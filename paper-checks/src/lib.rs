@@ -19,6 +19,7 @@ pub mod plot;
 pub mod record;
 pub mod render;
 pub mod report;
+pub mod stability;
 pub mod variants;
 
 pub use error::{Error, Result};

@@ -1,0 +1,442 @@
+//! Stability where methods fail: the linear-stability spectrum of a uniform lattice (the pairing
+//! instability), and strong shocks (Toro's tests, the oscillations of the slope limiters).
+//!
+//! # Linear spectrum ([`spectrum`])
+//!
+//! The Jacobian ∂a/∂x of each scheme on a periodic `n × n` square lattice at rest (fixed
+//! h = η Δx, u held fixed), its eigenvalues by faer, ω² = −λ, checked against the block-circulant
+//! spectra (the Fourier sum of the Jacobian's blocks for every scheme; for standard SPH the lattice
+//! sum derived from the equations, computed from the kernel alone).
+//!
+//! The pairing chart: for standard SPH (Eq. 10) with each kernel, the most negative ω² over
+//! c² k_N² (c² = P/ρ, k_N = π/Δx) against η. Dehnen & Aly (2012, MNRAS 425, 1068) showed in
+//! 3-D that the B-splines become unstable beyond a neighbour number and the Wendland kernels do
+//! not, the instability following the sign of the kernel's Fourier transform. Asserted: the
+//! Wendland C2 and C4 kernels have no ω² < 0 on the charted η range; M4 has one at the largest
+//! η. The M4 threshold η* (bisection on the lattice sum, between the last stable and the first
+//! unstable η of the chart) is reported with its neighbour number π (2η*)².
+//!
+//! The GSPH schemes at first order (CW03, I02 with the linear and the point interpolant) are
+//! linear in the positions at v = 0 (P* is a smooth function of the two pressures when the
+//! velocities are equal), so their Jacobian is a linearisation and its spectrum is charted too.
+//! The second-order schemes are not: their limited slopes are homogeneous of degree one but
+//! not linear in the perturbation, so they are not charted.
+//!
+//! # Strong shocks ([`shocks`])
+//!
+//! Toro's tests 1-5 for every scheme and solver, and the total-variation excess at the Sod shock
+//! of I02 GSPH second order with each limiter. Asserted: every scheme completes Toro's test 1;
+//! the unlimited reconstruction raises the total variation of the Sod density by more than
+//! [`TV_UNLIMITED_MIN`] of the exact variation, minmod by less than [`TV_MINMOD_MAX`].
+
+pub mod output;
+pub mod shocks;
+pub mod spectrum;
+
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use crate::error::Result;
+use crate::report::{Cmp, Row};
+use gsph::select::SchemeSpec;
+use shocks::{ShockRun, TORO_T};
+use spectrum::{KernelChoice, SpectrumScheme};
+
+const CHECK: &str = "stability";
+
+/// Total-variation excess (over the exact TV) above which the unlimited reconstruction counts
+/// as oscillating at the Sod shock: one overshoot-and-undershoot pair of 1 % of the density
+/// jump at the shock, 2 × 0.01 × (0.2656 − 0.125)/0.875 ≈ 3 × 10⁻³.
+pub const TV_UNLIMITED_MIN: f64 = 3e-3;
+/// Total-variation excess below which minmod counts as non-oscillatory: a tenth of
+/// [`TV_UNLIMITED_MIN`].
+pub const TV_MINMOD_MAX: f64 = 3e-4;
+
+/// Sizes and ranges of the check.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// Lattice side (n × n particles).
+    pub n: usize,
+    /// η of the standard-SPH pairing chart.
+    pub etas: Vec<f64>,
+    pub kernels: Vec<KernelChoice>,
+    /// GSPH spectra: scheme and its η values.
+    pub gsph: Vec<(SpectrumScheme, Vec<f64>)>,
+    /// 1-D particles of the Toro tubes.
+    pub shock_n: usize,
+    /// Schemes of the Toro runs.
+    pub shock_schemes: Vec<SchemeSpec>,
+    /// Toro tests run (1-5).
+    pub toro_tests: Vec<usize>,
+}
+
+/// η = 1.05, 1.15, …, `hi`: values whose lattice distances miss the kernels' break points (see
+/// [`spectrum`]).
+pub fn eta_grid(hi: f64) -> Vec<f64> {
+    (0..)
+        .map(|k| 1.05 + 0.1 * k as f64)
+        .take_while(|&e| e <= hi + 1e-9)
+        .map(|e| (e * 100.0).round() / 100.0)
+        .collect()
+}
+
+impl Config {
+    /// The main job's sizes: a 16 × 16 lattice, η up to 2.45 (N_ngb = π(2η)² ≈ 75 for the
+    /// compact kernels), 400-particle Toro tubes.
+    pub fn standard() -> Result<Self> {
+        let gsph_etas = vec![1.25, 1.55, 1.85];
+        Ok(Self {
+            n: 16,
+            etas: eta_grid(2.45),
+            kernels: KernelChoice::ALL.to_vec(),
+            gsph: vec![
+                (SpectrumScheme::Cw03(KernelChoice::M4), gsph_etas.clone()),
+                (SpectrumScheme::Gsph1Linear, gsph_etas.clone()),
+                (SpectrumScheme::Gsph1Point, gsph_etas),
+            ],
+            shock_n: 400,
+            shock_schemes: shocks::all_schemes()?,
+            toro_tests: (1..=5).collect(),
+        })
+    }
+}
+
+/// One spectrum of the chart.
+#[derive(Clone, Debug)]
+pub struct ChartCell {
+    pub scheme: SpectrumScheme,
+    pub eta: f64,
+    /// Most negative Re ω² / (c² k_N²) of the faer spectrum.
+    pub min_omega2: f64,
+    /// The same from the lattice sum (standard SPH only).
+    pub min_omega2_sum: Option<f64>,
+    /// Largest difference faer − lattice sum over the spectral radius (standard SPH only).
+    pub residual_sum: Option<f64>,
+    /// Largest difference faer − Fourier sum of the blocks over the spectral radius.
+    pub residual_blocks: f64,
+    /// Largest |Im ω²| over the spectral radius.
+    pub max_imag: f64,
+    pub asymmetry: f64,
+    pub symmetric: bool,
+    /// Residual force of the equilibrium, max |a| ρ Δx / P.
+    pub a_rest: f64,
+    /// The most unstable k of the lattice sum in units of π/Δx (standard SPH only).
+    pub k_unstable: Option<[f64; 2]>,
+}
+
+/// The spectrum of `scheme` at η on the `n × n` lattice and its checks.
+pub fn chart_cell(scheme: SpectrumScheme, n: usize, eta: f64) -> Result<ChartCell> {
+    let jac = spectrum::scheme_jacobian(scheme, n, eta)?;
+    let spec = spectrum::spectrum(&jac)?;
+    let c2 = jac.p / jac.rho;
+    let radius = spec.omega2.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let blocks = spectrum::fourier_blocks(&jac);
+    let (min_sum, residual_sum, k_unstable) = match scheme {
+        SpectrumScheme::Sph(kernel) => {
+            let sum = spectrum::lattice_sum(kernel, eta);
+            let (w, k) = sum.most_unstable(n);
+            (
+                Some(w),
+                Some(spectrum::spectrum_difference(
+                    &spec.omega2,
+                    &sum.spectrum(n),
+                )),
+                Some([k[0], k[1]]),
+            )
+        }
+        _ => (None, None, None),
+    };
+    Ok(ChartCell {
+        scheme,
+        eta,
+        min_omega2: spectrum::min_omega2(&spec.omega2, c2),
+        min_omega2_sum: min_sum,
+        residual_sum,
+        residual_blocks: spectrum::spectrum_difference(&spec.omega2, &blocks),
+        max_imag: spec.omega2.iter().map(|z| z.im.abs()).fold(0.0, f64::max) / radius,
+        asymmetry: spec.asymmetry,
+        symmetric: spec.symmetric,
+        a_rest: jac.a_rest,
+        k_unstable,
+    })
+}
+
+/// η* of `kernel` between a stable `lo` and an unstable `hi` (lattice sum on the `n × n`
+/// lattice's wavevectors), by bisection to 10⁻⁴.
+pub fn pairing_threshold(kernel: KernelChoice, n: usize, mut lo: f64, mut hi: f64) -> f64 {
+    while hi - lo > 1e-4 {
+        let mid = 0.5 * (lo + hi);
+        if spectrum::lattice_sum(kernel, mid).most_unstable(n).0 < -spectrum::UNSTABLE_TOL {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Everything the check computes.
+#[derive(Debug)]
+pub struct Results {
+    pub chart: Vec<ChartCell>,
+    pub toro: Vec<ShockRun>,
+    /// Sod with each limiter of [`shocks::limiter_schemes`].
+    pub limiters: Vec<ShockRun>,
+}
+
+/// Runs the spectra and the tubes of `config`.
+pub fn compute(config: &Config) -> Result<Results> {
+    let mut jobs: Vec<(SpectrumScheme, f64)> = Vec::new();
+    for &k in &config.kernels {
+        jobs.extend(config.etas.iter().map(|&e| (SpectrumScheme::Sph(k), e)));
+    }
+    for (s, etas) in &config.gsph {
+        jobs.extend(etas.iter().map(|&e| (*s, e)));
+    }
+    let chart = jobs
+        .par_iter()
+        .map(|&(s, e)| chart_cell(s, config.n, e))
+        .collect::<Result<Vec<_>>>()?;
+    let mut tubes: Vec<(SchemeSpec, usize)> = Vec::new();
+    for s in &config.shock_schemes {
+        tubes.extend(config.toro_tests.iter().map(|&k| (*s, k)));
+    }
+    let toro = tubes
+        .par_iter()
+        .map(|(s, k)| shocks::run_tube(s, *k, config.shock_n, TORO_T[k - 1]))
+        .collect::<Result<Vec<_>>>()?;
+    let limiters = shocks::limiter_schemes()?
+        .par_iter()
+        .map(|s| shocks::run_tube(s, 1, shocks::SOD_N, shocks::SOD_T))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Results {
+        chart,
+        toro,
+        limiters,
+    })
+}
+
+fn fold_max(it: impl Iterator<Item = f64>) -> f64 {
+    it.fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The rows of `results`.
+pub fn rows(config: &Config, results: &Results) -> Vec<Row> {
+    let mut rows = Vec::new();
+    let row = |scheme: &str, claim: &str, metric: &str, value: f64, cmp: Cmp| {
+        Row::new(CHECK, scheme, claim, metric, value, cmp)
+    };
+    let range = |etas: &[f64]| {
+        format!(
+            "eta in [{}, {}], {}x{} lattice",
+            etas.first().copied().unwrap_or(f64::NAN),
+            etas.last().copied().unwrap_or(f64::NAN),
+            config.n,
+            config.n
+        )
+    };
+    let schemes: Vec<SpectrumScheme> = {
+        let mut s: Vec<SpectrumScheme> = Vec::new();
+        for c in &results.chart {
+            if !s.contains(&c.scheme) {
+                s.push(c.scheme);
+            }
+        }
+        s
+    };
+    for scheme in schemes {
+        let cells: Vec<&ChartCell> = results
+            .chart
+            .iter()
+            .filter(|c| c.scheme == scheme)
+            .collect();
+        let etas: Vec<f64> = cells.iter().map(|c| c.eta).collect();
+        let name = scheme.label(etas[0]);
+        let name = name.replace(&format!("eta={}", etas[0]), "eta=*") + "/fixed-h";
+        rows.push(row(
+            &name,
+            &format!("the lattice is an equilibrium ({})", range(&etas)),
+            "max |a| rho dx / P at rest",
+            fold_max(cells.iter().map(|c| c.a_rest)),
+            Cmp::Below(1e-10),
+        ));
+        rows.push(row(
+            &name,
+            "faer spectrum of the Jacobian = Fourier sum of its blocks (block-circulant)",
+            "max |dw2| / spectral radius",
+            fold_max(cells.iter().map(|c| c.residual_blocks)),
+            Cmp::Below(spectrum::SPECTRUM_TOL),
+        ));
+        if let SpectrumScheme::Sph(kernel) = scheme {
+            rows.push(row(
+                &name,
+                "faer spectrum of the Jacobian = lattice sum from the kernel (independent)",
+                "max |dw2| / spectral radius",
+                fold_max(cells.iter().filter_map(|c| c.residual_sum)),
+                Cmp::Below(spectrum::SPECTRUM_TOL),
+            ));
+            rows.push(row(
+                &name,
+                "the Jacobian is symmetric (the force derives from a potential)",
+                "max |J - J^T| / max |J|",
+                fold_max(cells.iter().map(|c| c.asymmetry)),
+                Cmp::Below(spectrum::SYMMETRY_TOL),
+            ));
+            let worst = cells
+                .iter()
+                .map(|c| c.min_omega2)
+                .fold(f64::INFINITY, f64::min);
+            let metric = "min w2 / (c^2 k_N^2) over the range";
+            match kernel {
+                KernelChoice::WendlandC2 | KernelChoice::WendlandC4 => rows.push(row(
+                    &name,
+                    &format!("no pairing mode ({}; Dehnen & Aly 2012)", range(&etas)),
+                    metric,
+                    worst,
+                    Cmp::Above(-spectrum::UNSTABLE_TOL),
+                )),
+                _ => rows.push(row(
+                    &name,
+                    &format!("most negative w2 ({})", range(&etas)),
+                    metric,
+                    worst,
+                    Cmp::Info,
+                )),
+            }
+            let unstable = |c: &&&ChartCell| c.min_omega2 < -spectrum::UNSTABLE_TOL;
+            if kernel == KernelChoice::M4 {
+                let last = cells.last().map(|c| c.min_omega2).unwrap_or(f64::NAN);
+                rows.push(row(
+                    &name,
+                    &format!(
+                        "M4 pairs at the largest eta, {} (B-splines pair beyond a neighbour number, Dehnen & Aly 2012)",
+                        etas.last().copied().unwrap_or(f64::NAN)
+                    ),
+                    "min w2 / (c^2 k_N^2)",
+                    last,
+                    Cmp::Below(-spectrum::UNSTABLE_TOL),
+                ));
+            }
+            if let Some(first) = cells.iter().position(|c| unstable(&c)) {
+                let threshold = if first > 0 {
+                    pairing_threshold(kernel, config.n, cells[first - 1].eta, cells[first].eta)
+                } else {
+                    f64::NAN
+                };
+                rows.push(row(
+                    &name,
+                    "pairing threshold eta* (first unstable eta, bisection on the lattice sum)",
+                    "eta* = h/dx",
+                    threshold,
+                    Cmp::Info,
+                ));
+                rows.push(row(
+                    &name,
+                    "pairing threshold as a neighbour number",
+                    "pi (support eta*)^2",
+                    std::f64::consts::PI * (kernel.support() * threshold).powi(2),
+                    Cmp::Info,
+                ));
+                if let Some(k) = cells[first].k_unstable {
+                    rows.push(row(
+                        &name,
+                        &format!(
+                            "most unstable mode at the first unstable eta {}",
+                            cells[first].eta
+                        ),
+                        "|k| / (pi/dx) of the mode",
+                        (k[0] * k[0] + k[1] * k[1]).sqrt(),
+                        Cmp::Info,
+                    ));
+                }
+            }
+        } else {
+            for c in &cells {
+                rows.push(row(
+                    &scheme.label(c.eta),
+                    &format!(
+                        "most negative w2, {} solver, asymmetry {:.1e}",
+                        if c.symmetric { "symmetric" } else { "general" },
+                        c.asymmetry
+                    ),
+                    "min Re w2 / (c^2 k_N^2)",
+                    c.min_omega2,
+                    Cmp::Info,
+                ));
+            }
+        }
+    }
+    for run in &results.toro {
+        let claim = format!("Toro test {} to t = {}", run.test, run.t_end);
+        match run.outcome.metrics() {
+            Some(m) => {
+                rows.push(row(
+                    &run.spec,
+                    &claim,
+                    &format!(
+                        "L1(rho)/mean rho; overshoot {:.3}, min P/min P_exact {:.3}",
+                        m.overshoot, m.min_p
+                    ),
+                    m.l1_rho,
+                    Cmp::Info,
+                ));
+            }
+            None => rows.push(row(
+                &run.spec,
+                &claim,
+                &run.outcome.to_string(),
+                f64::NAN,
+                Cmp::Info,
+            )),
+        }
+        if run.test == 1 {
+            rows.push(row(
+                &run.spec,
+                "every scheme survives Toro test 1 (Sod)",
+                "completed (1) or stopped with an error (0)",
+                if run.outcome.metrics().is_some() {
+                    1.0
+                } else {
+                    0.0
+                },
+                Cmp::Above(0.5),
+            ));
+        }
+    }
+    for run in &results.limiters {
+        let tv = run.outcome.metrics().map_or(f64::NAN, |m| m.tv_excess);
+        let cmp = if run.spec.ends_with("/unlimited") {
+            Cmp::Above(TV_UNLIMITED_MIN)
+        } else if run.spec.ends_with("/minmod") {
+            Cmp::Below(TV_MINMOD_MAX)
+        } else {
+            Cmp::Info
+        };
+        rows.push(row(
+            &run.spec,
+            &format!(
+                "Sod at t = {}: {}",
+                run.t_end,
+                match cmp {
+                    Cmp::Above(_) => "the unlimited reconstruction oscillates",
+                    Cmp::Below(_) => "minmod does not oscillate",
+                    _ => "total variation of the limiter",
+                }
+            ),
+            "(TV(rho) - TV_exact) / TV_exact",
+            tv,
+            cmp,
+        ));
+    }
+    rows
+}
+
+/// The check: computes, writes the outputs into `out` (if given) and returns the rows.
+pub fn check(config: &Config, out: Option<&Path>) -> Result<Vec<Row>> {
+    let results = compute(config)?;
+    if let Some(dir) = out {
+        output::write_outputs(config, &results, dir)?;
+    }
+    Ok(rows(config, &results))
+}
