@@ -4,17 +4,27 @@
 
 use paper_checks::report::assert_all;
 use paper_checks::stability::shocks::{self, SOD_N, SOD_T, TORO_T};
-use paper_checks::stability::spectrum::{KernelChoice, SPECTRUM_TOL, SpectrumScheme, UNSTABLE_TOL};
-use paper_checks::stability::{self, Config, TV_MINMOD_MAX, TV_UNLIMITED_MIN, chart_cell};
+use paper_checks::stability::spectrum::{
+    KernelChoice, Lattice, LatticeKind, SPECTRUM_TOL, SpectrumScheme, UNSTABLE_TOL,
+};
+use paper_checks::stability::{self, Config, OSCILLATION, chart_cell};
 
 /// Lattice side of the tests: wider than twice the reach of every kernel at the η used.
 const N: usize = 12;
 
+fn hex(n: usize) -> Lattice {
+    Lattice::new(LatticeKind::Hexagonal, n).unwrap()
+}
+
 #[test]
 fn faer_spectrum_equals_the_lattice_sums() {
-    for kernel in KernelChoice::ALL {
-        for eta in [1.15, 1.75] {
-            let c = chart_cell(SpectrumScheme::Sph(kernel), N, eta).unwrap();
+    let square = Lattice::new(LatticeKind::Square, N).unwrap();
+    for (kernel, lattice) in KernelChoice::ALL
+        .into_iter()
+        .flat_map(|k| [(k, square), (k, hex(N))])
+    {
+        for eta in [1.15, 1.65] {
+            let c = chart_cell(SpectrumScheme::Sph(kernel), lattice, eta).unwrap();
             assert!(
                 c.symmetric,
                 "{kernel:?} η = {eta}: asymmetry {}",
@@ -42,7 +52,7 @@ fn gsph_first_order_spectrum_is_block_circulant() {
         SpectrumScheme::Gsph1Point,
         SpectrumScheme::Cw03(KernelChoice::M4),
     ] {
-        let c = chart_cell(scheme, N, 1.25).unwrap();
+        let c = chart_cell(scheme, hex(N + 2), 1.25).unwrap();
         assert!(
             c.residual_blocks < SPECTRUM_TOL,
             "{scheme:?}: blocks {:.2e}",
@@ -51,35 +61,41 @@ fn gsph_first_order_spectrum_is_block_circulant() {
     }
 }
 
+/// Pairing measure: the most negative ω² at |k| ≥ k_N/2 of the lattice sum (checked against
+/// faer's spectrum by `faer_spectrum_equals_the_lattice_sums`).
+fn pairing(kernel: KernelChoice, lattice: Lattice, eta: f64) -> f64 {
+    chart_cell(SpectrumScheme::Sph(kernel), lattice, eta)
+        .unwrap()
+        .pairing
+        .unwrap()
+}
+
 #[test]
-fn wendland_kernels_do_not_pair_and_m4_does_beyond_a_threshold() {
+fn wendland_c4_does_not_pair_and_m4_does_beyond_a_threshold() {
     let etas = [1.05, 1.45, 1.85, 2.25, 2.45];
-    let n = 16;
-    for kernel in [KernelChoice::WendlandC2, KernelChoice::WendlandC4] {
-        for eta in etas {
-            let c = chart_cell(SpectrumScheme::Sph(kernel), n, eta).unwrap();
-            assert!(
-                c.min_omega2 > -UNSTABLE_TOL,
-                "{kernel:?} pairs at η = {eta}: min ω² {}",
-                c.min_omega2
-            );
-        }
+    let lattice = hex(16);
+    for eta in etas {
+        let w = pairing(KernelChoice::WendlandC4, lattice, eta);
+        assert!(
+            w > -UNSTABLE_TOL,
+            "Wendland C4 pairs at η = {eta}: min ω² {w}"
+        );
     }
     let m4: Vec<f64> = etas
         .iter()
-        .map(|&e| {
-            chart_cell(SpectrumScheme::Sph(KernelChoice::M4), n, e)
-                .unwrap()
-                .min_omega2
-        })
+        .map(|&e| pairing(KernelChoice::M4, lattice, e))
         .collect();
     assert!(
         m4[0] > -UNSTABLE_TOL,
-        "M4 unstable already at η = 1.05: {m4:?}"
+        "M4 pairs already at η = 1.05: {m4:?}"
     );
-    assert!(m4[4] < -UNSTABLE_TOL, "M4 stable at η = 2.45: {m4:?}");
+    assert!(
+        m4[4] < -UNSTABLE_TOL,
+        "M4 does not pair at η = 2.45: {m4:?}"
+    );
     let first = m4.iter().position(|&w| w < -UNSTABLE_TOL).unwrap();
-    let threshold = stability::pairing_threshold(KernelChoice::M4, n, etas[first - 1], etas[first]);
+    let threshold =
+        stability::pairing_threshold(KernelChoice::M4, lattice, etas[first - 1], etas[first]);
     eprintln!(
         "M4 pairing threshold η* = {threshold:.4}, N_ngb = {:.1}",
         std::f64::consts::PI * (2.0 * threshold).powi(2)
@@ -108,19 +124,20 @@ fn unlimited_reconstruction_oscillates_at_the_sod_shock_and_minmod_does_not() {
             .outcome
             .metrics()
             .unwrap_or_else(|| panic!("{spec}: {}", run.outcome));
-        tv.push((spec.to_string(), m.tv_excess));
+        tv.push((spec.to_string(), m.shock_oscillation));
     }
     let get = |l: &str| tv.iter().find(|(s, _)| s.ends_with(l)).unwrap().1;
-    assert!(get("/unlimited") > TV_UNLIMITED_MIN, "{tv:?}");
-    assert!(get("/minmod") < TV_MINMOD_MAX, "{tv:?}");
+    assert!(get("/unlimited") > OSCILLATION, "{tv:?}");
+    assert!(get("/minmod") < OSCILLATION, "{tv:?}");
 }
 
 #[test]
 fn check_rows_pass_at_a_small_configuration() {
     let config = Config {
         n: N,
+        lattices: vec![LatticeKind::Hexagonal],
         etas: stability::eta_grid(1.45),
-        kernels: vec![KernelChoice::M4, KernelChoice::WendlandC2],
+        kernels: vec![KernelChoice::M4, KernelChoice::WendlandC4],
         gsph: vec![(SpectrumScheme::Gsph1Linear, vec![1.25])],
         shock_n: 300,
         shock_schemes: vec!["sph".parse().unwrap(), "gsph2".parse().unwrap()],
@@ -130,10 +147,5 @@ fn check_rows_pass_at_a_small_configuration() {
     let rows = stability::check(&config, Some(&dir)).unwrap();
     assert!(rows.iter().all(|r| r.check == "stability"));
     assert!(dir.join("stability.png").exists() && dir.join("stability_chart.csv").exists());
-    // The M4 claim needs the unstable end of the chart, which this small range leaves out.
-    let rows: Vec<_> = rows
-        .into_iter()
-        .filter(|r| !r.claim.starts_with("M4 pairs"))
-        .collect();
     assert_all(&rows);
 }

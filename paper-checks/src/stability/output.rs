@@ -49,16 +49,24 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
     files.push(write(dir, "stability_chart.csv", &csv)?);
 
     let mut csv = String::from(
-        "scheme,test,t_end,completed,l1_rho_over_mean,overshoot,min_p_over_exact,tv_excess,count,error\n",
+        "scheme,test,t_end,completed,l1_rho_over_mean,overshoot,min_p_over_exact,tv_excess,shock_oscillation,count,error\n",
     );
     for run in results.toro.iter().chain(&results.limiters) {
         match run.outcome.metrics() {
             Some(m) => csv.push_str(&format!(
-                "{},{},{},1,{:.6e},{:.6e},{:.6e},{:.6e},{},\n",
-                run.spec, run.test, run.t_end, m.l1_rho, m.overshoot, m.min_p, m.tv_excess, m.count
+                "{},{},{},1,{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},\n",
+                run.spec,
+                run.test,
+                run.t_end,
+                m.l1_rho,
+                m.overshoot,
+                m.min_p,
+                m.tv_excess,
+                m.shock_oscillation,
+                m.count
             )),
             None => csv.push_str(&format!(
-                "{},{},{},0,,,,,,\"{}\"\n",
+                "{},{},{},0,,,,,,,\"{}\"\n",
                 run.spec,
                 run.test,
                 run.t_end,
@@ -68,14 +76,18 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
     }
     files.push(write(dir, "stability_toro.csv", &csv)?);
 
-    let sph = |k: KernelChoice| {
-        results
-            .chart
-            .iter()
-            .filter(move |c| c.scheme == SpectrumScheme::Sph(k))
-    };
     let etas = &config.etas;
-    if etas.len() >= 2 && !config.kernels.is_empty() {
+    let mut cells = Vec::new();
+    for &kind in &config.lattices {
+        let sph = |k: KernelChoice| {
+            results
+                .chart
+                .iter()
+                .filter(move |c| c.scheme == SpectrumScheme::Sph(k) && c.lattice == kind)
+        };
+        if etas.len() < 2 || config.kernels.is_empty() {
+            continue;
+        }
         let d_eta = etas[1] - etas[0];
         let mut values = Vec::new();
         for &k in &config.kernels {
@@ -102,7 +114,8 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
         let rows_named: Vec<&str> = config.kernels.iter().map(|k| k.name()).collect();
         let heat = MapPanel {
             title: format!(
-                "min w2/(c2 kN2), rows from the bottom: {}",
+                "{} lattice: min w2/(c2 kN2); rows from the bottom: {}",
+                kind.name(),
                 rows_named.join(", ")
             ),
             map,
@@ -122,8 +135,10 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
             .collect();
         let curves = Panel {
             title: format!(
-                "standard SPH (Eq. 10, fixed h), {}x{} square lattice",
-                config.n, config.n
+                "standard SPH (Eq. 10, fixed h), {}x{} {} lattice",
+                config.n,
+                config.n,
+                kind.name()
             ),
             x_label: "eta = h / dx".into(),
             y_label: "most negative w2 / (c2 kN2)".into(),
@@ -134,13 +149,17 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
             series,
             legend: true,
         };
+        cells.push(Cell::Map(heat));
+        cells.push(Cell::Chart(curves));
+    }
+    if !cells.is_empty() {
         let fig = Figure {
             title: "Pairing instability: linear spectrum of a lattice at rest (w2 < 0 grows)"
                 .into(),
-            rows: 2,
-            cols: 1,
-            cell_px: (1100, 520),
-            cells: vec![Cell::Map(heat), Cell::Chart(curves)],
+            rows: cells.len() / 2,
+            cols: 2,
+            cell_px: (900, 520),
+            cells,
         };
         let path = dir.join("stability.png");
         crate::plot::render(&fig, &path)?;

@@ -23,7 +23,12 @@
 //! - min P: the smallest particle pressure over the smallest exact pressure of the window;
 //! - the total-variation excess TV(ρ_i) − TV(ρ_exact(x_i)) over the particles sorted by x,
 //!   over the exact TV: 0 for a profile as monotone as the exact one, positive for
-//!   oscillations. The Sod density is monotone, TV_exact = ρ_L − ρ_R.
+//!   oscillations anywhere in the window (the rarefaction's ends, the contact, the shock);
+//! - the oscillation at the right-going wave: over the particles from [`CONTACT_MARGIN`] right of
+//!   the contact (x > u* t + margin) to the window's end, where the exact density is monotone,
+//!   the variation beyond the net change, TV(ρ_i) − |ρ_last − ρ_first|, over the exact jump
+//!   |ρ*_R − ρ_R| of that wave. It is 0 exactly for a monotone profile and measures the
+//!   over- and undershoots a reconstruction leaves at the shock (at Sod's, t = 0.2).
 //!
 //! A run that stops with an error (non-positive energy, non-finite state, time-step collapse)
 //! keeps its typed [`gsph::Error`]; the row reports it.
@@ -43,6 +48,11 @@ pub const TORO_T: [f64; 5] = [0.25, 0.15, 0.012, 0.035, TORO5_T];
 
 /// Sod's tube (Toro 1) at the end time the library's Sod tests use.
 pub const SOD_T: f64 = 0.2;
+
+/// Distance right of the contact where the oscillation measure starts: at [`SOD_N`] the
+/// post-contact gas of Sod has h ≈ 0.0075 (η = 1.5, spacing 0.005), so this leaves out the
+/// contact's smeared width of a few h.
+pub const CONTACT_MARGIN: f64 = 0.05;
 
 /// Particles of the Sod tubes of the limiter comparison (100 on the thin side).
 pub const SOD_N: usize = 900;
@@ -125,6 +135,8 @@ pub struct ShockMetrics {
     pub overshoot: f64,
     pub min_p: f64,
     pub tv_excess: f64,
+    /// Non-monotone variation right of the contact over the right wave's jump.
+    pub shock_oscillation: f64,
     /// Particles in the window.
     pub count: usize,
 }
@@ -160,7 +172,23 @@ pub fn metrics(tube: &ShockTube, particles: &gsph::Particles<f64, 1>, t: f64) ->
             .sum()
     };
     let (tv_num, tv_exact) = (tv(|p| p.1), tv(|p| p.2));
+    let u_star = tube.exact().star().u;
+    let right: Vec<f64> = pts
+        .iter()
+        .filter(|p| p.0 > u_star * t + CONTACT_MARGIN)
+        .map(|p| p.1)
+        .collect();
+    let rho_star_r = tube.exact().sample(u_star + 1e-9).rho;
+    let jump = (rho_star_r - tube.right().rho).abs();
+    let shock_oscillation = match (right.first(), right.last()) {
+        (Some(a), Some(b)) => {
+            let tv_r: f64 = right.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+            (tv_r - (b - a).abs()) / jump
+        }
+        _ => f64::NAN,
+    };
     ShockMetrics {
+        shock_oscillation,
         l1_rho: l1 / mean_exact,
         overshoot: over / (ex_max - ex_min),
         min_p,

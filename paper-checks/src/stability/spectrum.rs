@@ -2,8 +2,8 @@
 //!
 //! # Equilibrium and linearisation
 //!
-//! `n × n` particles on a square lattice of spacing Δx = 1 in the periodic box `[0, n]²`, equal
-//! masses m = 1, v = 0, u = [`U0`] with γ = [`GAMMA`] (so P/ρ = (γ−1)u = 1 and ρ ≈ 1), and
+//! `n × n` particles on a periodic [`Lattice`] (square of spacing Δx = 1, or hexagonal with one
+//! particle per unit area), equal masses m = 1, v = 0, u = [`U0`] with γ = [`GAMMA`] (so P/ρ = (γ−1)u = 1 and ρ ≈ 1), and
 //! **fixed smoothing lengths h = η Δx** (the scheme's h mode set to [`HMode::Fixed`]). The
 //! specific energies are held fixed while the positions move, so a density change δρ changes P
 //! by δP = (γ−1)u δρ: the response is the isothermal one, c² = ∂P/∂ρ|_u = P/ρ.
@@ -21,7 +21,8 @@
 //! # Two independent spectra
 //!
 //! J is block-circulant on the lattice (translation invariance), so its spectrum is the union
-//! over the n² lattice wavevectors k = 2π(p, q)/(n Δx) of the eigenvalues of a 2 × 2 matrix M(k):
+//! over the n² wavevectors k of the periodic box ([`Lattice::wavevectors`]) of the eigenvalues of
+//! a 2 × 2 matrix M(k):
 //! - [`fourier_blocks`]: M(k) = Σ_j J_(0,j) e^{i k·(x_j − x_0)}, the Fourier sum of the
 //!   assembled Jacobian's blocks (any scheme);
 //! - [`LatticeSum`]: for standard SPH (Eq. 10 with all h equal, the paper's Eq. 10 form)
@@ -37,8 +38,9 @@
 //!   whose Ŵ turns negative at a wavenumber the lattice carries is unstable there.
 //!
 //! H(r) = W''(r) r̂r̂ᵀ + (W'(r)/r)(1 − r̂r̂ᵀ) needs W'', which the kernels do not provide: it is
-//! taken by the fourth-order central difference of the analytic ∂W/∂r with step 10⁻³ h, whose
-//! truncation error (~10⁻¹⁴ relative) is far below that of the Jacobian's own difference step.
+//! taken by the central difference of the analytic ∂W/∂r with step 10⁻⁵ h (truncation
+//! (δ²/6) W'''' and round-off ε W'/δ both ~10⁻¹¹ relative), as long as no lattice distance lies
+//! within 10⁻⁵ h of a break point of W'' (M4: q = 1, 2; the Gaussian's truncation at q = 3).
 //!
 //! # Accuracy of the comparison
 //!
@@ -56,7 +58,6 @@ use gsph::interpolant::{Linear, Point};
 use gsph::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use gsph::nalgebra::{Matrix2, Vector2};
 use gsph::riemann::Exact;
-use gsph::scene::lattice;
 use gsph::{
     Boundary, Domain, ForceScheme, Gsph, IdealGas, Order, ParticleInit, Particles, RunConfig,
     Simulation, StandardSph,
@@ -77,6 +78,130 @@ pub const SPECTRUM_TOL: f64 = 1e-6;
 /// ω² below −this × c² k_N² (k_N = π/Δx) is an instability, not difference noise (the two zero
 /// modes of a uniform translation sit at the level of the difference error, ~10⁻⁹).
 pub const UNSTABLE_TOL: f64 = 1e-6;
+/// The pairing instability is a lattice-scale mode: ω² < 0 at |k| ≥ this × k_N (half the
+/// Nyquist wavenumber, wavelengths up to 4 Δx). Negative ω² at longer wavelengths are shear modes
+/// of the lattice's anisotropy, reported separately.
+pub const PAIRING_K_MIN: f64 = 0.5;
+
+/// The lattice geometry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LatticeKind {
+    /// Square, spacing Δx = 1.
+    Square,
+    /// Hexagonal (triangular), nearest-neighbour distance d = (2/√3)^{1/2} so that the area per
+    /// particle is Δx² = 1; rows d √3/2 apart, every other row shifted by d/2.
+    Hexagonal,
+}
+
+impl LatticeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            LatticeKind::Square => "square",
+            LatticeKind::Hexagonal => "hexagonal",
+        }
+    }
+}
+
+/// A periodic Bravais lattice of `n × n` points r = i a₁ + j a₂ (i, j = 0 … n−1) with one
+/// particle of unit mass per unit area, in the box spanned by n a₁ and the vector along y that
+/// closes it (n even for the hexagonal lattice).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Lattice {
+    pub kind: LatticeKind,
+    pub n: usize,
+}
+
+impl Lattice {
+    pub fn new(kind: LatticeKind, n: usize) -> Result<Self> {
+        if n < 2 || (kind == LatticeKind::Hexagonal && n % 2 == 1) {
+            return Err(Error::Usage(format!(
+                "stability lattice: {} lattice of side {n} (need n ≥ 2, even for hexagonal)",
+                kind.name()
+            )));
+        }
+        Ok(Self { kind, n })
+    }
+
+    /// The primitive vectors a₁, a₂.
+    pub fn primitive(&self) -> (Vector2<f64>, Vector2<f64>) {
+        match self.kind {
+            LatticeKind::Square => (Vector2::new(1.0, 0.0), Vector2::new(0.0, 1.0)),
+            LatticeKind::Hexagonal => {
+                let d = (2.0 / 3f64.sqrt()).sqrt();
+                (
+                    Vector2::new(d, 0.0),
+                    Vector2::new(0.5 * d, 0.5 * 3f64.sqrt() * d),
+                )
+            }
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.n * self.n
+    }
+
+    /// Never empty (n ≥ 2).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The box side lengths (L_x, L_y) = (n a₁ₓ, n a₂ᵧ).
+    pub fn size(&self) -> Vector2<f64> {
+        let (a1, a2) = self.primitive();
+        Vector2::new(self.n as f64 * a1[0], self.n as f64 * a2[1])
+    }
+
+    /// Point `p` = i + n j, as its unwrapped lattice vector i a₁ + j a₂.
+    pub fn vector(&self, p: usize) -> Vector2<f64> {
+        let (a1, a2) = self.primitive();
+        a1 * (p % self.n) as f64 + a2 * (p / self.n) as f64
+    }
+
+    /// The particle positions: the lattice offset by a quarter cell, wrapped into the box.
+    pub fn positions(&self) -> Vec<Vector2<f64>> {
+        let (a1, a2) = self.primitive();
+        let size = self.size();
+        let offset = (a1 + a2) * 0.25;
+        (0..self.len())
+            .map(|p| {
+                let x = self.vector(p) + offset;
+                Vector2::new(x[0].rem_euclid(size[0]), x[1].rem_euclid(size[1]))
+            })
+            .collect()
+    }
+
+    /// The n² wavevectors of the periodic box, k = 2π (p/L_x, q/L_y), p, q = 0 … n−1: distinct
+    /// modulo the reciprocal lattice, so they label the n² Fourier modes.
+    pub fn wavevectors(&self) -> impl Iterator<Item = Vector2<f64>> {
+        let size = self.size();
+        let n = self.n;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        (0..n * n).map(move |i| {
+            Vector2::new(
+                two_pi * (i % n) as f64 / size[0],
+                two_pi * (i / n) as f64 / size[1],
+            )
+        })
+    }
+
+    /// The lattice vectors r ≠ 0 (of the infinite lattice) with |r| < `reach`.
+    pub fn vectors_within(&self, reach: f64) -> Vec<Vector2<f64>> {
+        let (a1, a2) = self.primitive();
+        let span = (2.0 * reach / a2[1].min(a1[0])).ceil() as i64 + 1;
+        let mut out = Vec::new();
+        for j in -span..=span {
+            for i in -span..=span {
+                let r = a1 * i as f64 + a2 * j as f64;
+                let len = r.norm();
+                if len > 0.0 && len < reach {
+                    out.push(r);
+                }
+            }
+        }
+        out
+    }
+}
 
 /// The kernels of the chart.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -153,19 +278,14 @@ impl SpectrumScheme {
 
 /// The lattice at rest: box, gas and particles (h = η Δx, Δx = 1).
 pub fn lattice_scene(
-    n: usize,
+    lattice: Lattice,
     eta: f64,
 ) -> Result<(Domain<f64, 2>, IdealGas<f64>, Particles<f64, 2>)> {
-    if n < 2 || !(eta.is_finite() && eta > 0.0) {
-        return Err(Error::Usage(format!(
-            "stability lattice: need n ≥ 2 and η > 0 (n = {n}, η = {eta})"
-        )));
+    if !(eta.is_finite() && eta > 0.0) {
+        return Err(Error::Usage(format!("stability lattice: η = {eta}")));
     }
-    let side = n as f64;
-    let lo = Vector2::zeros();
-    let hi = Vector2::new(side, side);
-    let domain = Domain::uniform(lo, hi, Boundary::Periodic)?;
-    let x = lattice(lo, hi, [n, n]);
+    let domain = Domain::uniform(Vector2::zeros(), lattice.size(), Boundary::Periodic)?;
+    let x = lattice.positions();
     let count = x.len();
     let particles = Particles::new(ParticleInit {
         v: vec![Vector2::zeros(); count],
@@ -180,8 +300,7 @@ pub fn lattice_scene(
 /// The assembled Jacobian and what it was taken of.
 #[derive(Clone, Debug)]
 pub struct Jacobian {
-    /// Lattice side (n × n particles).
-    pub n: usize,
+    pub lattice: Lattice,
     pub eta: f64,
     /// ∂a_(i,a)/∂x_(j,b) at row 2i + a, column 2j + b.
     pub j: Mat<f64>,
@@ -192,15 +311,15 @@ pub struct Jacobian {
     pub a_rest: f64,
 }
 
-/// The Jacobian of `scheme` (its h mode set to fixed h = η Δx) on the `n × n` lattice, by
-/// central differences with step `step` Δx.
+/// The Jacobian of `scheme` (its h mode set to fixed h = η Δx) on `lattice`, by central
+/// differences with step `step` Δx.
 pub fn jacobian<S: ForceScheme<f64, 2>>(
     scheme: S,
-    n: usize,
+    lattice: Lattice,
     eta: f64,
     step: f64,
 ) -> Result<Jacobian> {
-    let (domain, eos, particles) = lattice_scene(n, eta)?;
+    let (domain, eos, particles) = lattice_scene(lattice, eta)?;
     let config = RunConfig {
         sort_every: 0,
         ..RunConfig::default()
@@ -216,7 +335,7 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
         .map(|a| a.norm())
         .fold(0.0, f64::max)
         / scale;
-    let count = n * n;
+    let count = lattice.len();
     let mut j = Mat::<f64>::zeros(2 * count, 2 * count);
     for col in 0..2 * count {
         let (k, b) = (col / 2, col % 2);
@@ -236,7 +355,7 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
         }
     }
     Ok(Jacobian {
-        n,
+        lattice,
         eta,
         j,
         rho,
@@ -246,47 +365,48 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
 }
 
 /// The Jacobian of `scheme` at η on the `n × n` lattice, fixed h.
-pub fn scheme_jacobian(scheme: SpectrumScheme, n: usize, eta: f64) -> Result<Jacobian> {
-    if (n as f64) <= 2.0 * scheme.reach() * eta {
+pub fn scheme_jacobian(scheme: SpectrumScheme, lattice: Lattice, eta: f64) -> Result<Jacobian> {
+    let side = lattice.size().min();
+    if side <= 2.0 * scheme.reach() * eta {
         return Err(Error::Usage(format!(
-            "stability lattice: n = {n} is not wider than twice the reach {:.2} h of {}",
+            "stability lattice: the box side {side:.2} is not wider than twice the reach {:.2} h of {}",
             scheme.reach(),
             scheme.label(eta)
         )));
     }
     let fixed = HMode::Fixed { eta };
-    fn sph<K: Kernel<f64>>(k: K, fixed: HMode, n: usize, eta: f64) -> Result<Jacobian> {
+    fn sph<K: Kernel<f64>>(k: K, fixed: HMode, n: Lattice, eta: f64) -> Result<Jacobian> {
         let mut s = StandardSph::eq10(k, eta);
         s.h_mode = fixed;
         jacobian(s, n, eta, STEP)
     }
-    fn cw03<K: Kernel<f64>>(k: K, fixed: HMode, n: usize, eta: f64) -> Result<Jacobian> {
+    fn cw03<K: Kernel<f64>>(k: K, fixed: HMode, n: Lattice, eta: f64) -> Result<Jacobian> {
         let mut s = Gsph::cw03(k, Exact::default(), eta);
         s.h_mode = fixed;
         jacobian(s, n, eta, STEP)
     }
     match scheme {
         SpectrumScheme::Sph(k) => match k {
-            KernelChoice::M4 => sph(CubicSpline, fixed, n, eta),
-            KernelChoice::WendlandC2 => sph(WendlandC2, fixed, n, eta),
-            KernelChoice::WendlandC4 => sph(WendlandC4, fixed, n, eta),
-            KernelChoice::Gaussian => sph(Gaussian, fixed, n, eta),
+            KernelChoice::M4 => sph(CubicSpline, fixed, lattice, eta),
+            KernelChoice::WendlandC2 => sph(WendlandC2, fixed, lattice, eta),
+            KernelChoice::WendlandC4 => sph(WendlandC4, fixed, lattice, eta),
+            KernelChoice::Gaussian => sph(Gaussian, fixed, lattice, eta),
         },
         SpectrumScheme::Cw03(k) => match k {
-            KernelChoice::M4 => cw03(CubicSpline, fixed, n, eta),
-            KernelChoice::WendlandC2 => cw03(WendlandC2, fixed, n, eta),
-            KernelChoice::WendlandC4 => cw03(WendlandC4, fixed, n, eta),
-            KernelChoice::Gaussian => cw03(Gaussian, fixed, n, eta),
+            KernelChoice::M4 => cw03(CubicSpline, fixed, lattice, eta),
+            KernelChoice::WendlandC2 => cw03(WendlandC2, fixed, lattice, eta),
+            KernelChoice::WendlandC4 => cw03(WendlandC4, fixed, lattice, eta),
+            KernelChoice::Gaussian => cw03(Gaussian, fixed, lattice, eta),
         },
         SpectrumScheme::Gsph1Linear => {
             let mut s = Gsph::i02(Gaussian, Linear, Exact::default(), Order::First, eta);
             s.h_mode = fixed;
-            jacobian(s, n, eta, STEP)
+            jacobian(s, lattice, eta, STEP)
         }
         SpectrumScheme::Gsph1Point => {
             let mut s = Gsph::i02(Gaussian, Point, Exact::default(), Order::First, eta);
             s.h_mode = fixed;
-            jacobian(s, n, eta, STEP)
+            jacobian(s, lattice, eta, STEP)
         }
     }
 }
@@ -351,12 +471,6 @@ pub fn spectrum(jac: &Jacobian) -> Result<Spectrum> {
     })
 }
 
-/// The lattice wavevectors k = 2π(p, q)/(n Δx), p, q = 0 … n−1.
-fn wavevectors(n: usize) -> impl Iterator<Item = Vector2<f64>> {
-    let dk = 2.0 * std::f64::consts::PI / n as f64;
-    (0..n * n).map(move |i| Vector2::new((i % n) as f64 * dk, (i / n) as f64 * dk))
-}
-
 /// Eigenvalues of a complex 2 × 2 matrix [[a, b], [c, d]].
 fn eig2(a: c64, b: c64, c: c64, d: c64) -> [c64; 2] {
     let half_tr = (a + d) * 0.5;
@@ -367,13 +481,13 @@ fn eig2(a: c64, b: c64, c: c64, d: c64) -> [c64; 2] {
 /// ω² from the Fourier sums of the Jacobian's blocks: for every lattice k, the eigenvalues of
 /// −M(k), M(k) = Σ_j J_(0,j) e^{i k·(x_j − x_0)} (see the module documentation).
 pub fn fourier_blocks(jac: &Jacobian) -> Vec<c64> {
-    let n = jac.n;
-    let mut out = Vec::with_capacity(2 * n * n);
-    for k in wavevectors(n) {
+    let lattice = jac.lattice;
+    let mut out = Vec::with_capacity(2 * lattice.len());
+    for k in lattice.wavevectors() {
         let mut m = [[c64::new(0.0, 0.0); 2]; 2];
-        for jdx in 0..n * n {
-            // x_j − x_0 on the lattice (the box period drops out of the phase).
-            let r = Vector2::new((jdx % n) as f64, (jdx / n) as f64);
+        for jdx in 0..lattice.len() {
+            // x_j − x_0 as an unwrapped lattice vector (box periods drop out of the phase).
+            let r = lattice.vector(jdx);
             let phase = c64::new(0.0, k.dot(&r)).exp();
             for (a, row) in m.iter_mut().enumerate() {
                 for (b, e) in row.iter_mut().enumerate() {
@@ -387,11 +501,10 @@ pub fn fourier_blocks(jac: &Jacobian) -> Vec<c64> {
     out
 }
 
-/// W''(r) by the fourth-order central difference of the analytic ∂W/∂r, step 10⁻³ h.
+/// W''(r) by the central difference of the analytic ∂W/∂r with step 10⁻⁵ h.
 fn d2w_dr2<K: Kernel<f64>>(k: &K, r: f64, h: f64) -> f64 {
-    let d = 1e-3 * h;
-    let g = |x: f64| k.dw_dr::<2>(x.abs(), h) * x.signum();
-    (-g(r + 2.0 * d) + 8.0 * g(r + d) - 8.0 * g(r - d) + g(r - 2.0 * d)) / (12.0 * d)
+    let d = 1e-5 * h;
+    (k.dw_dr::<2>(r + d, h) - k.dw_dr::<2>(r - d, h)) / (2.0 * d)
 }
 
 /// The lattice sum of standard SPH (Eq. 10, all h = η Δx, u fixed, m = 1) from the kernel
@@ -406,27 +519,19 @@ pub struct LatticeSum {
 }
 
 impl LatticeSum {
-    pub fn new<K: Kernel<f64>>(kernel: &K, eta: f64) -> Self {
+    pub fn new<K: Kernel<f64>>(kernel: &K, lattice: Lattice, eta: f64) -> Self {
         let h = eta;
-        let reach = kernel.support() * h;
-        let span = reach.ceil() as i64;
         let mut rho0 = kernel.w::<2>(0.0, h);
         let mut terms = Vec::new();
-        for iy in -span..=span {
-            for ix in -span..=span {
-                let r = Vector2::new(ix as f64, iy as f64);
-                let len = r.norm();
-                if len == 0.0 || len >= reach {
-                    continue;
-                }
-                rho0 += kernel.w::<2>(len, h);
-                let e = r / len;
-                let dw = kernel.dw_dr::<2>(len, h);
-                let radial = e * e.transpose();
-                let hess =
-                    radial * d2w_dr2(kernel, len, h) + (Matrix2::identity() - radial) * (dw / len);
-                terms.push((r, e * dw, hess));
-            }
+        for r in lattice.vectors_within(kernel.support() * h) {
+            let len = r.norm();
+            rho0 += kernel.w::<2>(len, h);
+            let e = r / len;
+            let dw = kernel.dw_dr::<2>(len, h);
+            let radial = e * e.transpose();
+            let hess =
+                radial * d2w_dr2(kernel, len, h) + (Matrix2::identity() - radial) * (dw / len);
+            terms.push((r, e * dw, hess));
         }
         Self {
             terms,
@@ -456,19 +561,25 @@ impl LatticeSum {
         eig2(c(w[(0, 0)]), c(w[(0, 1)]), c(w[(1, 0)]), c(w[(1, 1)]))
     }
 
-    /// ω² over the wavevectors of the `n × n` lattice, sorted.
-    pub fn spectrum(&self, n: usize) -> Vec<c64> {
-        let mut out: Vec<c64> = wavevectors(n).flat_map(|k| self.omega2(&k)).collect();
+    /// ω² over the wavevectors of `lattice`, sorted.
+    pub fn spectrum(&self, lattice: &Lattice) -> Vec<c64> {
+        let mut out: Vec<c64> = lattice
+            .wavevectors()
+            .flat_map(|k| self.omega2(&k))
+            .collect();
         sort_by_re(&mut out);
         out
     }
 
-    /// The most negative ω² over c² k_N² on the `n × n` lattice's wavevectors, and its k in
-    /// units of π/Δx.
-    pub fn most_unstable(&self, n: usize) -> (f64, Vector2<f64>) {
+    /// The most negative ω² over c² k_N² on the wavevectors of `lattice` with |k| ≥ `k_min`
+    /// (in units of π/Δx), and its k in units of π/Δx.
+    pub fn most_unstable(&self, lattice: &Lattice, k_min: f64) -> (f64, Vector2<f64>) {
         let kn2 = std::f64::consts::PI * std::f64::consts::PI;
         let mut best = (f64::INFINITY, Vector2::zeros());
-        for k in wavevectors(n) {
+        for k in lattice
+            .wavevectors()
+            .filter(|k| k.norm() >= k_min * std::f64::consts::PI)
+        {
             let w = self.omega2(&k)[0].re / (self.p0 / self.rho0 * kn2);
             if w < best.0 {
                 best = (w, k / std::f64::consts::PI);
@@ -479,12 +590,12 @@ impl LatticeSum {
 }
 
 /// [`LatticeSum::new`] for a [`KernelChoice`].
-pub fn lattice_sum(kernel: KernelChoice, eta: f64) -> LatticeSum {
+pub fn lattice_sum(kernel: KernelChoice, lattice: Lattice, eta: f64) -> LatticeSum {
     match kernel {
-        KernelChoice::M4 => LatticeSum::new(&CubicSpline, eta),
-        KernelChoice::WendlandC2 => LatticeSum::new(&WendlandC2, eta),
-        KernelChoice::WendlandC4 => LatticeSum::new(&WendlandC4, eta),
-        KernelChoice::Gaussian => LatticeSum::new(&Gaussian, eta),
+        KernelChoice::M4 => LatticeSum::new(&CubicSpline, lattice, eta),
+        KernelChoice::WendlandC2 => LatticeSum::new(&WendlandC2, lattice, eta),
+        KernelChoice::WendlandC4 => LatticeSum::new(&WendlandC4, lattice, eta),
+        KernelChoice::Gaussian => LatticeSum::new(&Gaussian, lattice, eta),
     }
 }
 
