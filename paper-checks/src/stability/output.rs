@@ -111,13 +111,18 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
             pixel: d_eta,
             values,
         };
-        let rows_named: Vec<&str> = config.kernels.iter().map(|k| k.name()).collect();
+        let rows_named: Vec<&str> = config
+            .kernels
+            .iter()
+            .map(|k| match k {
+                KernelChoice::M4 => "M4",
+                KernelChoice::WendlandC2 => "C2",
+                KernelChoice::WendlandC4 => "C4",
+                KernelChoice::Gaussian => "Gauss",
+            })
+            .collect();
         let heat = MapPanel {
-            title: format!(
-                "{} lattice: min w2/(c2 kN2); rows from the bottom: {}",
-                kind.name(),
-                rows_named.join(", ")
-            ),
+            title: format!("{}, rows bottom-up: {}", kind.name(), rows_named.join(", ")),
             map,
             range: (worst.min(-1e-3), 0.0),
             label: "min w2 / (c2 kN2), clipped at 0".into(),
@@ -135,7 +140,7 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
             .collect();
         let curves = Panel {
             title: format!(
-                "standard SPH (Eq. 10, fixed h), {}x{} {} lattice",
+                "SPH Eq. 10, fixed h, {}x{} {}",
                 config.n,
                 config.n,
                 kind.name()

@@ -18,8 +18,9 @@
 //! u + c (left end) or u − c (right end); mirror walls with gas at rest disturb nothing until a
 //! wave arrives. In the window:
 //! - L1(ρ): the mean of |ρ_i − ρ_exact(x_i, t)| over the mean exact density of the window;
-//! - overshoot: max_i (ρ_i − ρ_exact(x_i, t)) over the exact density range of the window
-//!   (0 for a profile that never rises above the exact solution);
+//! - the largest excess max_i (ρ_i − ρ_exact(x_i, t)) over the exact density range of the
+//!   window (0 for a profile that never rises above the exact solution; the smearing of a
+//!   discontinuity counts, so it bounds the overshoot from above);
 //! - min P: the smallest particle pressure over the smallest exact pressure of the window;
 //! - the total-variation excess TV(ρ_i) − TV(ρ_exact(x_i)) over the particles sorted by x,
 //!   over the exact TV: 0 for a profile as monotone as the exact one, positive for
