@@ -556,6 +556,44 @@ fn pair_derivative_matches_two_single_derivatives() {
     all_kernels_dims!(run);
 }
 
+/// `Kernel::dw_dr_pair_batch` gives, lane by lane, the values of `dw_dr_pair_inv_h` bit for bit
+/// (every kernel and dimension, f64 and f32, full and partial batches), for separations over
+/// the support and beyond and `h_j/h_i` in [0.5, 2] (both branches of the Gaussian's series).
+#[test]
+fn pair_derivative_batch_matches_pair_derivative() {
+    fn lanes<T: gsph::Real, K: Kernel<T> + Default, const D: usize>() {
+        const N: usize = 8;
+        let k = K::default();
+        let hinv_i = T::c(1.0 / 0.7);
+        for case in 0..200usize {
+            let n = 1 + case % N;
+            let mut r = [T::one(); N];
+            let mut hinv_j = [T::one(); N];
+            for l in 0..n {
+                let t = ((case * N + l) * 7919 % 1000) as f64 / 1000.0;
+                r[l] = T::c(0.7 * 3.5 * t);
+                let ratio = if l % 2 == 0 {
+                    0.9 + 0.2 * t
+                } else {
+                    0.5 + 1.5 * t
+                };
+                hinv_j[l] = hinv_i / T::c(ratio);
+            }
+            let (mut a, mut b) = ([T::zero(); N], [T::zero(); N]);
+            k.dw_dr_pair_batch::<D, N>(n, &r, hinv_i, &hinv_j, &mut a, &mut b);
+            for l in 0..n {
+                let (ea, eb) = k.dw_dr_pair_inv_h::<D>(r[l], hinv_i, hinv_j[l]);
+                assert_eq!((a[l], b[l]), (ea, eb), "{} D={D} lane {l} of {n}", k.name());
+            }
+        }
+    }
+    fn run<K: Kernel<f64> + Kernel<f32> + Default, const D: usize>() {
+        lanes::<f64, K, D>();
+        lanes::<f32, K, D>();
+    }
+    all_kernels_dims!(run);
+}
+
 /// The same for the Gaussian in f32 (the polynomial by Horner's scheme there), over a grid of
 /// q_i ∈ [0, 3.6] and h_j/h_i ∈ [0.9, 1.1]: within 8 ε_f32 of two single derivatives.
 #[test]
