@@ -237,17 +237,32 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     let mut sf = m[i] * f0;
     let mut sdf = m[i] * dim * f0;
     let support = kernel.support();
+    // The neighbours within the support in batches of LANES: the shape function lane by lane
+    // ([`Kernel::f_df_batch`]), the sums in list order.
+    const LANES: usize = 8;
+    let (mut q, mut mj) = ([T::zero(); LANES], [T::zero(); LANES]);
+    let mut n = 0;
+    let mut add = |q: &[T; LANES], mj: &[T; LANES], n: usize| {
+        let (f, df) = kernel.f_df_batch(q, D);
+        for k in 0..n {
+            sf += mj[k] * f[k];
+            sdf += mj[k] * (dim * f[k] + q[k] * df[k]);
+        }
+    };
     // Coincident mirror images (r = 0) are kept: they are the wall's own contribution.
     for pair in nb.pairs(i, x) {
-        let j = pair.j;
-        let q = pair.r * inv_h;
-        if q >= support {
+        let qk = pair.r * inv_h;
+        if qk >= support {
             continue;
         }
-        let (f, df) = kernel.f_df(q, D);
-        sf += m[j] * f;
-        sdf += m[j] * (dim * f + q * df);
+        (q[n], mj[n]) = (qk, m[pair.j]);
+        n += 1;
+        if n == LANES {
+            add(&q, &mj, n);
+            n = 0;
+        }
     }
+    add(&q, &mj, n);
     let norm = kernel.sigma(D) * inv_h.powi(D as i32);
     (norm * sf, -norm * inv_h * sdf)
 }

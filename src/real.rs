@@ -18,6 +18,10 @@ pub trait Real:
     fn eps() -> Self;
     /// Name of the type, `"f32"` or `"f64"`.
     const NAME: &'static str;
+    /// `e^x` lane by lane for `x ≤ 0`, without a branch or a call, so that a loop over lanes
+    /// compiles to vector instructions: see [`exp_nonpositive_f64`] (f64) and
+    /// [`exp_nonpositive_f32`] (f32) for the method, the domain and the error.
+    fn exp_lanes<const N: usize>(x: &[Self; N]) -> [Self; N];
 }
 
 impl Real for f64 {
@@ -34,6 +38,10 @@ impl Real for f64 {
         f64::EPSILON
     }
     const NAME: &'static str = "f64";
+    #[inline(always)]
+    fn exp_lanes<const N: usize>(x: &[f64; N]) -> [f64; N] {
+        x.map(exp_nonpositive_f64)
+    }
 }
 
 impl Real for f32 {
@@ -50,6 +58,73 @@ impl Real for f32 {
         f32::EPSILON
     }
     const NAME: &'static str = "f32";
+    #[inline(always)]
+    fn exp_lanes<const N: usize>(x: &[f32; N]) -> [f32; N] {
+        x.map(exp_nonpositive_f32)
+    }
+}
+
+/// `e^x` for `x ∈ [−708, 0]` (smaller `x` taken as −708), within 2 ulp: Cody–Waite reduction
+/// `x = k ln 2 + s`, `|s| ≤ ln 2 / 2`, with `k = round(x / ln 2)` by adding and subtracting
+/// `1.5 · 2^52` and `ln 2 = L_hi + L_lo` (fdlibm's split: `k L_hi` is exact for `|k| < 2^20`);
+/// `e^s` by its Taylor polynomial of degree 13 (truncation `(ln 2/2)^14/14! < 5e-18`, below
+/// ε/40), by Horner's scheme; `2^k` from the exponent bits of the integer left in the low bits
+/// of `x / ln 2 + 1.5 · 2^52` (normal for `k ≥ −1022`).
+#[inline(always)]
+pub fn exp_nonpositive_f64(x: f64) -> f64 {
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const C: [f64; 14] = {
+        let mut c = [1.0; 14];
+        let mut k = 1;
+        while k < 14 {
+            c[k] = c[k - 1] / k as f64;
+            k += 1;
+        }
+        c
+    };
+    let x = x.max(-708.0);
+    let t = x * std::f64::consts::LOG2_E + ROUND;
+    let k = t - ROUND;
+    let s = (x - k * LN2_HI) - k * LN2_LO;
+    let mut p = C[13];
+    for &c in C[..13].iter().rev() {
+        p = p * s + c;
+    }
+    let bits = t.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(1023) << 52;
+    p * f64::from_bits(bits)
+}
+
+/// `e^x` for `x ∈ [−87, 0]` (smaller `x` taken as −87), within 2 ulp: the method of
+/// [`exp_nonpositive_f64`] with `1.5 · 2^23`, `ln 2 = L_hi + L_lo` (`L_hi` of 9 bits: `k L_hi`
+/// is exact for `|k| < 2^15`) and the Taylor polynomial of degree 7 (truncation
+/// `(ln 2/2)^8/8! < 5.3e-9`, below ε/20).
+#[inline(always)]
+pub fn exp_nonpositive_f32(x: f32) -> f32 {
+    const ROUND: f32 = 12_582_912.0; // 1.5 · 2^23
+    const LN2_HI: f32 = 0.693_359_375;
+    const LN2_LO: f32 = -2.121_944_4e-4;
+    const C: [f32; 8] = [
+        1.0,
+        1.0,
+        0.5,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+    ];
+    let x = x.max(-87.0);
+    let t = x * std::f32::consts::LOG2_E + ROUND;
+    let k = t - ROUND;
+    let s = (x - k * LN2_HI) - k * LN2_LO;
+    let mut p = C[7];
+    for &c in C[..7].iter().rev() {
+        p = p * s + c;
+    }
+    let bits = t.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(127) << 23;
+    p * f32::from_bits(bits)
 }
 
 /// `c[0] + c[1] x + … + c[8] x⁸`. For `f64` by Estrin's scheme (a shorter dependency chain than

@@ -2,6 +2,7 @@
 //! and of the pair derivatives of the I02 force loop, pair by pair and in batches of 8.
 
 use criterion::{Criterion, Throughput};
+use gsph::Real;
 use gsph::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2, WendlandC4};
 use std::hint::black_box;
 
@@ -70,8 +71,32 @@ fn bench_pair<K: Kernel<f64>>(c: &mut Criterion, k: K) {
     g.finish();
 }
 
+/// `e^x` over x in [−9, 0] (the Gaussian's range): `f64::exp` against `Real::exp_lanes` (8 lanes).
+fn bench_exp(c: &mut Criterion) {
+    const LANES: usize = 8;
+    let xs: Vec<f64> = (0..N).map(|i| -9.0 * (i as f64 + 0.5) / N as f64).collect();
+    let mut g = c.benchmark_group("kernel/exp/f64");
+    g.throughput(Throughput::Elements(N as u64));
+    g.bench_function("std", |b| {
+        b.iter(|| black_box(&xs).iter().map(|x| x.exp()).sum::<f64>())
+    });
+    g.bench_function(format!("lanes{LANES}"), |b| {
+        b.iter(|| {
+            black_box(&xs)
+                .chunks_exact(LANES)
+                .map(|x| {
+                    let x: &[f64; LANES] = x.try_into().unwrap();
+                    f64::exp_lanes(x).iter().sum::<f64>()
+                })
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
 /// Registers the kernel benchmarks.
 pub fn benches(c: &mut Criterion) {
+    bench_exp(c);
     bench_pair(c, Gaussian);
     bench_pair(c, WendlandC2);
     bench_one(c, Gaussian);

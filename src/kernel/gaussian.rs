@@ -96,13 +96,13 @@ impl<T: Real> Kernel<T> for Gaussian {
             s * pow_d::<T, D>(hinv_j) * hinv_j * (T::c(-2.0) * qj * ej),
         )
     }
-    /// The values of [`Kernel::dw_dr_pair_inv_h`] lane by lane, with the `exp` calls (the
-    /// only operation that is not a vector instruction) in a loop of their own over the `n`
-    /// used lanes.
+    /// [`Kernel::dw_dr_pair_inv_h`] lane by lane with both exponentials from
+    /// [`Real::exp_lanes`] (vector instructions, within 2 ulp of `exp`): the values differ from
+    /// `dw_dr_pair_inv_h`'s by round-off (a few ulp).
     #[inline(always)]
     fn dw_dr_pair_batch<const D: usize, const N: usize>(
         &self,
-        n: usize,
+        _n: usize,
         r: &[T; N],
         hinv_i: T,
         hinv_j: &[T; N],
@@ -110,37 +110,49 @@ impl<T: Real> Kernel<T> for Gaussian {
         dw_j: &mut [T; N],
     ) {
         const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
-        let (three, small, zero) = (T::c(3.0), T::c(1.0 / 16.0), T::zero());
-        let (mut qi, mut qj, mut qi2, mut qj2) = ([zero; N], [zero; N], [zero; N], [zero; N]);
-        let mut series = [false; N];
+        let (three, zero) = (T::c(3.0), T::zero());
+        let (mut qi, mut qj) = ([zero; N], [zero; N]);
+        let (mut xi, mut xj) = ([zero; N], [zero; N]);
         for k in 0..N {
             (qi[k], qj[k]) = (r[k] * hinv_i, r[k] * hinv_j[k]);
-            (qi2[k], qj2[k]) = (qi[k] * qi[k], qj[k] * qj[k]);
-            series[k] = qi[k] < three && (qi2[k] - qj2[k]).abs() <= small;
+            (xi[k], xj[k]) = (-(qi[k] * qi[k]), -(qj[k] * qj[k]));
         }
-        let (mut ei, mut ej) = ([zero; N], [zero; N]);
-        for k in 0..n.min(N) {
-            if qi[k] < three {
-                ei[k] = (-qi2[k]).exp();
-            }
-            if qj[k] < three && !series[k] {
-                ej[k] = (-qj2[k]).exp();
-            }
-        }
-        let c = EXP_TAYLOR.map(T::c);
+        let (ei, ej) = (T::exp_lanes(&xi), T::exp_lanes(&xj));
         let s: T = self.sigma(D);
         let si = s * pow_d::<T, D>(hinv_i) * hinv_i;
         for k in 0..N {
-            let e_series = ei[k] * poly9(qi2[k] - qj2[k], &c);
-            let e = if series[k] && qj[k] < three {
-                e_series
-            } else {
-                ej[k]
-            };
             let sj = s * pow_d::<T, D>(hinv_j[k]) * hinv_j[k];
-            dw_i[k] = si * (T::c(-2.0) * qi[k] * ei[k]);
-            dw_j[k] = sj * (T::c(-2.0) * qj[k] * e);
+            let di = si * (T::c(-2.0) * qi[k] * ei[k]);
+            let dj = sj * (T::c(-2.0) * qj[k] * ej[k]);
+            dw_i[k] = if qi[k] < three { di } else { zero };
+            dw_j[k] = if qj[k] < three { dj } else { zero };
         }
+    }
+    /// [`Kernel::dw_dr_inv_h`] lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
+    #[inline(always)]
+    fn dw_dr_inv_h_batch<const D: usize, const N: usize>(&self, r: &[T; N], hinv: T) -> [T; N] {
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        let (_, df) = self.f_df_batch(&r.map(|r| r * hinv), D);
+        let s: T = self.sigma(D);
+        let s = s * pow_d::<T, D>(hinv) * hinv;
+        df.map(|d| s * d)
+    }
+    /// `(f, f')` lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
+    #[inline(always)]
+    fn f_df_batch<const N: usize>(&self, q: &[T; N], _dim: usize) -> ([T; N], [T; N]) {
+        let (three, zero) = (T::c(3.0), T::zero());
+        let e = T::exp_lanes(&q.map(|q| -(q * q)));
+        let (mut f, mut df) = ([zero; N], [zero; N]);
+        for k in 0..N {
+            let inside = q[k] < three;
+            f[k] = if inside { e[k] } else { zero };
+            df[k] = if inside {
+                T::c(-2.0) * q[k] * e[k]
+            } else {
+                zero
+            };
+        }
+        (f, df)
     }
     #[inline]
     fn f_df(&self, q: T, _dim: usize) -> (T, T) {

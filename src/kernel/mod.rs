@@ -108,10 +108,29 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
         )
     }
 
+    /// [`Kernel::dw_dr_inv_h`] for a batch of `N` separations at one `1/h` (lane by lane);
+    /// kernels override it to keep the lanes in vector registers.
+    #[inline(always)]
+    fn dw_dr_inv_h_batch<const D: usize, const N: usize>(&self, r: &[T; N], hinv: T) -> [T; N] {
+        r.map(|r| self.dw_dr_inv_h::<D>(r, hinv))
+    }
+
+    /// [`Kernel::f_df`] for a batch of `N` values of q (lane by lane); kernels override it to
+    /// keep the lanes in vector registers.
+    #[inline(always)]
+    fn f_df_batch<const N: usize>(&self, q: &[T; N], dim: usize) -> ([T; N], [T; N]) {
+        let (mut f, mut df) = ([T::zero(); N], [T::zero(); N]);
+        for k in 0..N {
+            (f[k], df[k]) = self.f_df(q[k], dim);
+        }
+        (f, df)
+    }
+
     /// [`Kernel::dw_dr_pair_inv_h`] for a batch of pairs of one particle i:
-    /// `(dw_i[k], dw_j[k]) = dw_dr_pair_inv_h(r[k], hinv_i, hinv_j[k])` for `k < n`, bit for
-    /// bit; lanes `k ≥ n` hold finite inputs and get unspecified outputs. Default: lane by
-    /// lane; kernels override it to keep the lanes in vector registers.
+    /// `(dw_i[k], dw_j[k]) = dw_dr_pair_inv_h(r[k], hinv_i, hinv_j[k])` for `k < n` (up to
+    /// round-off where a kernel overrides it); lanes `k ≥ n` hold finite inputs and get
+    /// unspecified outputs. Default: lane by lane; kernels override it to keep the lanes in
+    /// vector registers.
     #[inline(always)]
     fn dw_dr_pair_batch<const D: usize, const N: usize>(
         &self,

@@ -9,7 +9,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, Positioned};
+use crate::neighbours::{Neighbours, Pair, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -82,25 +82,43 @@ impl<T: Real, const D: usize> Gradients<T, D> {
                 let mut sv = SMatrix::<T, D, D>::zeros();
                 let a = &pk[i];
                 let inv_h = T::one() / h[i];
+                // The pairs in batches of LANES: the kernel derivatives lane by lane
+                // ([`Kernel::dw_dr_inv_h_batch`]), the sums in list order.
+                const LANES: usize = 8;
+                let mut r = [T::one(); LANES];
+                let mut batch = [None; LANES];
+                let mut n = 0;
+                let mut add = |r: &[T; LANES], batch: &[Option<Pair<'_, T, D>>; LANES]| {
+                    let dw = kernel.dw_dr_inv_h_batch::<D, LANES>(r, inv_h);
+                    for (pair, &dw) in batch.iter().zip(&dw) {
+                        let Some(pair) = pair else { break };
+                        if dw == T::zero() {
+                            continue;
+                        }
+                        let b = &pk[pair.j];
+                        let g = pair.xij * (dw / pair.r);
+                        if wanted.rho {
+                            sr += g * b.m;
+                        }
+                        if wanted.p {
+                            sp += g * (b.vol * (b.p - a.p));
+                        }
+                        if wanted.v {
+                            let dv = (pair.image.vector(&b.v) - a.v) * b.vol;
+                            sv += dv * g.transpose();
+                        }
+                    }
+                };
                 for pair in nb.pairs(i, pk).apart() {
-                    let (im, xij, r) = (pair.image, pair.xij, pair.r);
-                    let b = &pk[pair.j];
-                    let dw = kernel.dw_dr_inv_h::<D>(r, inv_h);
-                    if dw == T::zero() {
-                        continue;
-                    }
-                    let g = xij * (dw / r);
-                    if wanted.rho {
-                        sr += g * b.m;
-                    }
-                    if wanted.p {
-                        sp += g * (b.vol * (b.p - a.p));
-                    }
-                    if wanted.v {
-                        let dv = (im.vector(&b.v) - a.v) * b.vol;
-                        sv += dv * g.transpose();
+                    (r[n], batch[n]) = (pair.r, Some(pair));
+                    n += 1;
+                    if n == LANES {
+                        add(&r, &batch);
+                        n = 0;
                     }
                 }
+                batch[n..].fill(None);
+                add(&r, &batch);
                 *gr = sr;
                 *gp = sp;
                 *gv = sv;

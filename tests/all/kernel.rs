@@ -556,9 +556,11 @@ fn pair_derivative_matches_two_single_derivatives() {
     all_kernels_dims!(run);
 }
 
-/// `Kernel::dw_dr_pair_batch` gives, lane by lane, the values of `dw_dr_pair_inv_h` bit for bit
-/// (every kernel and dimension, f64 and f32, full and partial batches), for separations over
-/// the support and beyond and `h_j/h_i` in [0.5, 2] (both branches of the Gaussian's series).
+/// `Kernel::dw_dr_pair_batch` gives, lane by lane, the values of `dw_dr_pair_inv_h` (every
+/// kernel and dimension, f64 and f32, full and partial batches), for separations over the support
+/// and beyond and `h_j/h_i` in [0.5, 2]: bit for bit for the polynomial kernels (the default
+/// method); for the Gaussian, whose batch takes both exponentials from `Real::exp_lanes`, within
+/// 8 ε of the derivative's magnitude, and exactly zero outside the support as the single call.
 #[test]
 fn pair_derivative_batch_matches_pair_derivative() {
     fn lanes<T: gsph::Real, K: Kernel<T> + Default, const D: usize>() {
@@ -583,7 +585,18 @@ fn pair_derivative_batch_matches_pair_derivative() {
             k.dw_dr_pair_batch::<D, N>(n, &r, hinv_i, &hinv_j, &mut a, &mut b);
             for l in 0..n {
                 let (ea, eb) = k.dw_dr_pair_inv_h::<D>(r[l], hinv_i, hinv_j[l]);
-                assert_eq!((a[l], b[l]), (ea, eb), "{} D={D} lane {l} of {n}", k.name());
+                let tol = if k.name() == "gaussian" {
+                    T::c(8.0) * T::eps()
+                } else {
+                    T::zero()
+                };
+                for (x, e) in [(a[l], ea), (b[l], eb)] {
+                    assert!(
+                        (x - e).abs() <= tol * e.abs(),
+                        "{} D={D} lane {l} of {n}: {x} vs {e}",
+                        k.name()
+                    );
+                }
             }
         }
     }
@@ -592,6 +605,31 @@ fn pair_derivative_batch_matches_pair_derivative() {
         lanes::<f32, K, D>();
     }
     all_kernels_dims!(run);
+}
+
+/// `Real::exp_lanes` is within 2 ulp of `exp` over its domain (f64: [−708, 0], f32: [−87, 0]),
+/// on a dense grid and on the Gaussian's range [−9, 0] more densely, and exact at 0.
+#[test]
+fn exp_lanes_within_two_ulp() {
+    use gsph::Real;
+    const N: usize = 8;
+    let ulp64 = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).abs();
+    let ulp32 = |a: f32, b: f32| (a.to_bits() as i32 - b.to_bits() as i32).abs();
+    for (lo, m) in [(-708.0, 400_000), (-9.0, 400_000)] {
+        for c in 0..m / N {
+            let x: [f64; N] = std::array::from_fn(|l| lo * ((c * N + l) as f64 / m as f64));
+            for (e, x) in f64::exp_lanes(&x).iter().zip(&x) {
+                assert!(ulp64(*e, x.exp()) <= 2, "f64 exp({x}): {e} vs {}", x.exp());
+            }
+            let x32: [f32; N] = std::array::from_fn(|l| x[l].max(-87.0) as f32);
+            for (e, x) in f32::exp_lanes(&x32).iter().zip(&x32) {
+                let exact = (*x as f64).exp() as f32;
+                assert!(ulp32(*e, exact) <= 2, "f32 exp({x}): {e} vs {exact}");
+            }
+        }
+    }
+    assert_eq!(f64::exp_lanes(&[0.0; N]), [1.0; N]);
+    assert_eq!(f32::exp_lanes(&[0.0; N]), [1.0; N]);
 }
 
 /// The same for the Gaussian in f32 (the polynomial by Horner's scheme there), over a grid of
