@@ -73,8 +73,8 @@ impl Real for f32 {
 #[inline(always)]
 pub fn exp_nonpositive_f64(x: f64) -> f64 {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     const C: [f64; 14] = {
         let mut c = [1.0; 14];
         let mut k = 1;
@@ -103,7 +103,7 @@ pub fn exp_nonpositive_f64(x: f64) -> f64 {
 #[inline(always)]
 pub fn exp_nonpositive_f32(x: f32) -> f32 {
     const ROUND: f32 = 12_582_912.0; // 1.5 · 2^23
-    const LN2_HI: f32 = 0.693_359_375;
+    const LN2_HI: f32 = 0.693_359_4; // 355/512
     const LN2_LO: f32 = -2.121_944_4e-4;
     const C: [f32; 8] = [
         1.0,
