@@ -64,12 +64,12 @@ impl Real for f32 {
     }
 }
 
-/// `e^x` for `x ∈ [−708, 0]` (smaller `x` taken as −708), within 2 ulp: Cody–Waite reduction
-/// `x = k ln 2 + s`, `|s| ≤ ln 2 / 2`, with `k = round(x / ln 2)` by adding and subtracting
-/// `1.5 · 2^52` and `ln 2 = L_hi + L_lo` (fdlibm's split: `k L_hi` is exact for `|k| < 2^20`);
-/// `e^s` by its Taylor polynomial of degree 13 (truncation `(ln 2/2)^14/14! < 5e-18`, below
-/// ε/40), by Horner's scheme; `2^k` from the exponent bits of the integer left in the low bits
-/// of `x / ln 2 + 1.5 · 2^52` (normal for `k ≥ −1022`).
+/// `e^x` for `x ∈ [−708, 0]` (smaller `x` taken as −708; NaN gives NaN), within 2 ulp:
+/// Cody–Waite reduction `x = k ln 2 + s`, `|s| ≤ ln 2 / 2`, with `k = round(x / ln 2)` by
+/// adding and subtracting `1.5 · 2^52` and `ln 2 = L_hi + L_lo` (fdlibm's split: `k L_hi` is
+/// exact for `|k| < 2^20`); `e^s` by its Taylor polynomial of degree 13 (truncation
+/// `(ln 2/2)^14/14! < 5e-18`, below ε/40), by Horner's scheme; `2^k` from the exponent bits of
+/// the integer left in the low bits of `x / ln 2 + 1.5 · 2^52` (normal for `k ≥ −1022`).
 #[inline(always)]
 pub fn exp_nonpositive_f64(x: f64) -> f64 {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
@@ -84,7 +84,8 @@ pub fn exp_nonpositive_f64(x: f64) -> f64 {
         }
         c
     };
-    let x = x.max(-708.0);
+    // A select, not `max`: NaN stays NaN.
+    let x = if x < -708.0 { -708.0 } else { x };
     let t = x * std::f64::consts::LOG2_E + ROUND;
     let k = t - ROUND;
     let s = (x - k * LN2_HI) - k * LN2_LO;
@@ -96,9 +97,9 @@ pub fn exp_nonpositive_f64(x: f64) -> f64 {
     p * f64::from_bits(bits)
 }
 
-/// `e^x` for `x ∈ [−87, 0]` (smaller `x` taken as −87), within 2 ulp: the method of
-/// [`exp_nonpositive_f64`] with `1.5 · 2^23`, `ln 2 = L_hi + L_lo` (`L_hi` of 9 bits: `k L_hi`
-/// is exact for `|k| < 2^15`) and the Taylor polynomial of degree 7 (truncation
+/// `e^x` for `x ∈ [−87, 0]` (smaller `x` taken as −87; NaN gives NaN), within 2 ulp: the
+/// method of [`exp_nonpositive_f64`] with `1.5 · 2^23`, `ln 2 = L_hi + L_lo` (`L_hi` of 9 bits:
+/// `k L_hi` is exact for `|k| < 2^15`) and the Taylor polynomial of degree 7 (truncation
 /// `(ln 2/2)^8/8! < 5.3e-9`, below ε/20).
 #[inline(always)]
 pub fn exp_nonpositive_f32(x: f32) -> f32 {
@@ -115,7 +116,8 @@ pub fn exp_nonpositive_f32(x: f32) -> f32 {
         1.0 / 720.0,
         1.0 / 5040.0,
     ];
-    let x = x.max(-87.0);
+    // A select, not `max`: NaN stays NaN.
+    let x = if x < -87.0 { -87.0 } else { x };
     let t = x * std::f32::consts::LOG2_E + ROUND;
     let k = t - ROUND;
     let s = (x - k * LN2_HI) - k * LN2_LO;

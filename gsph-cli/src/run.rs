@@ -18,7 +18,7 @@ use std::time::Instant;
 use gsph::scene::blob::Blob;
 use gsph::scene::glass::{Glass, GlassConfig};
 use gsph::scene::{Damping, DensityStep, shear_layer};
-use gsph::{DynSimulation, Real, Scene};
+use gsph::{Domain, DynSimulation, IdealGas, Real, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::Error;
@@ -153,13 +153,14 @@ fn dispatch(
     }
 }
 
-/// A 2-D scene as the `D`-dimensional scene of the dispatch (`D` = 2 by the parameter checks).
-fn planar<T: Real, const D: usize>(scene: Scene<T, 2>) -> Result<Scene<T, D>, Error> {
-    let scene: Box<dyn Any> = Box::new(scene);
-    scene.downcast::<Scene<T, D>>().map(|s| *s).map_err(|_| {
+/// A 2-D scene (or its domain) as the `D`-dimensional one of the dispatch (`D` = 2 by the
+/// parameter checks).
+fn planar<A: Any, B: Any>(planar: A) -> Result<B, Error> {
+    let planar: Box<dyn Any> = Box::new(planar);
+    planar.downcast::<B>().map(|s| *s).map_err(|_| {
         ParamError {
             key: "dim",
-            message: format!("{D}: the scene is 2-D"),
+            message: "the scene is 2-D".into(),
         }
         .into()
     })
@@ -222,6 +223,21 @@ pub fn build_scene<T: Real, const D: usize>(
         interfaces: vec![0.0],
     };
     Ok((planar(scene)?, metric))
+}
+
+/// The box, gas and metric of the scene of `r`: all that a resume takes from the scene (the
+/// checkpoint holds the particles). The blob's come without relaxing its glass.
+fn frame<T: Real, const D: usize>(
+    r: &Resolved,
+    eta: f64,
+) -> Result<(Domain<T, D>, IdealGas<T>, Metric), Error> {
+    if r.scene == SceneName::Blob {
+        let blob = Blob::cin10();
+        let (domain, eos) = blob.frame::<T>().map_err(Error::Setup)?;
+        return Ok((planar(domain)?, eos, Metric::CloudFraction(blob)));
+    }
+    let (scene, metric) = build_scene::<T, D>(r, eta)?;
+    Ok((scene.domain, scene.eos, metric))
 }
 
 /// The time of the next snapshot after those at `written`, or `None` when the one at the end
@@ -336,7 +352,6 @@ fn drive<T: Real, const D: usize>(
     stop: &AtomicBool,
 ) -> Result<Outcome, Error> {
     let started = Instant::now();
-    let (scene, metric) = build_scene::<T, D>(r, r.scheme.eta(D))?;
     let dir = r.out.as_path();
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let params = r.to_toml()?;
@@ -345,6 +360,7 @@ fn drive<T: Real, const D: usize>(
     let diag_path = dir.join(DIAGNOSTICS);
     let (mut sim, mut out, mut diag) = match restart {
         None => {
+            let (scene, metric) = build_scene::<T, D>(r, r.scheme.eta(D))?;
             let mut sim = r.scheme.simulation(scene, r.config).map_err(Error::Setup)?;
             // ρ, P, h of the initial snapshot.
             sim.refresh().map_err(Error::Setup)?;
@@ -366,6 +382,7 @@ fn drive<T: Real, const D: usize>(
             (sim, out, diag)
         }
         Some((path, bytes)) => {
+            let (domain, eos, metric) = frame::<T, D>(r, r.scheme.eta(D))?;
             // The scheme's `ForceScheme::name`, which the checkpoint records.
             let name = r.scheme.in_dim(D).to_string();
             let ck =
@@ -375,7 +392,7 @@ fn drive<T: Real, const D: usize>(
                 })?;
             let sim = r
                 .scheme
-                .resume(scene.domain, scene.eos, ck.state, r.config)
+                .resume(domain, eos, ck.state, r.config)
                 .map_err(Error::Setup)?;
             let record = RunRecord {
                 params,

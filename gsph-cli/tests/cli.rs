@@ -943,6 +943,47 @@ fn blob_scene_runs_with_its_stated_state() {
     let f0 = diag["cloud_fraction"][0];
     assert!(f0 > 0.5 && f0 < 1.3, "initial cloud fraction {f0}");
 
+    // A resume takes the box and the gas without the glass: two more steps from the checkpoint
+    // end where four steps straight do.
+    let resumed = Params {
+        max_steps: Some(4),
+        ..Params::default()
+    };
+    let c = go(resumed, Some(&dir)).unwrap();
+    assert_eq!((c.status, c.step, c.steps_run), (Status::StepLimit, 4, 2));
+    let straight = scratch("blob-straight");
+    let p = Params {
+        scene: Some(SceneName::Blob),
+        scheme: Some("gsph2".into()),
+        n: Some(256),
+        max_steps: Some(4),
+        quiet: Some(true),
+        out: Some(straight.clone()),
+        ..Params::default()
+    };
+    go(p, None).unwrap();
+    let name = "gsph2"
+        .parse::<gsph::select::SchemeSpec>()
+        .unwrap()
+        .in_dim(2)
+        .to_string();
+    let x = read_checkpoint::<f64, 2>(&straight.join(CHECKPOINT), &name);
+    let y = read_checkpoint::<f64, 2>(&dir.join(CHECKPOINT), &name);
+    let pos = |s: &checkpoint::Checkpoint<f64, 2>| {
+        s.state
+            .particles
+            .x
+            .iter()
+            .flat_map(|x| [x[0].to_bits(), x[1].to_bits()])
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(pos(&x), pos(&y), "positions after the resume");
+    assert_eq!(
+        bits(&x.state.particles.u),
+        bits(&y.state.particles.u),
+        "u after the resume"
+    );
+
     let resolve = |args: &[&str]| {
         let mut all = vec!["gsph", "run", "blob"];
         all.extend_from_slice(args);

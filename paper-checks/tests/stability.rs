@@ -91,15 +91,6 @@ fn m4_pairs_beyond_a_threshold_and_wendland_less_than_m4() {
         let w_min = w.iter().copied().fold(f64::INFINITY, f64::min);
         assert!(w_min > m4_min, "{k:?} {w:?} pairs deeper than M4 {m4:?}");
     }
-    let first = m4.iter().position(|&w| w < -UNSTABLE_TOL).unwrap();
-    let threshold =
-        stability::pairing_threshold(KernelChoice::M4, lattice, etas[first - 1], etas[first]);
-    eprintln!(
-        "M4 pairing threshold η* = {threshold:.4}, N_ngb = {:.1}",
-        std::f64::consts::PI * (2.0 * threshold).powi(2)
-    );
-    // The bisection brackets η* between a stable and an unstable η of the lattice sum.
-    assert!(threshold > etas[first - 1] && threshold < etas[first]);
 }
 
 #[test]

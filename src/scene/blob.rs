@@ -90,6 +90,16 @@ impl Blob {
         1.6 * 2.0 * self.tau_cc()
     }
 
+    /// The periodic box and the gas of the scene, without its particles.
+    pub fn frame<T: Real>(&self) -> Result<(Domain<T, 2>, IdealGas<T>)> {
+        let domain = Domain::new(
+            SVector::from(self.lo).map(|c| T::c(c)),
+            SVector::from(self.hi).map(|c| T::c(c)),
+            [Boundary::Periodic; 2],
+        )?;
+        Ok((domain, IdealGas::new(T::c(self.gamma))?))
+    }
+
     /// The scene made of copies of `glass` (module docs), h = η (m/ρ)^{1/2} of each particle's
     /// region. The box sides must be whole numbers of `tile`.
     pub fn build<T: Real>(&self, glass: &Glass<2>, eta: f64) -> Result<Scene<T, 2>> {
@@ -98,13 +108,8 @@ impl Blob {
         if glass.is_empty() {
             return Err(Error::Empty);
         }
+        let (domain, eos) = self.frame::<T>()?;
         let (lo, hi) = (SVector::from(self.lo), SVector::from(self.hi));
-        let domain = Domain::new(
-            lo.map(|c| T::c(c)),
-            hi.map(|c| T::c(c)),
-            [Boundary::Periodic; 2],
-        )?;
-        let eos = IdealGas::new(T::c(self.gamma))?;
         let m = self.rho_ambient * self.tile * self.tile / glass.len() as f64;
         let r2 = self.radius * self.radius;
         let inside = |x: &SVector<f64, 2>| x.norm_squared() < r2;

@@ -608,7 +608,7 @@ fn pair_derivative_batch_matches_pair_derivative() {
 }
 
 /// `Real::exp_lanes` is within 2 ulp of `exp` over its domain (f64: [−708, 0], f32: [−87, 0]),
-/// on a dense grid and on the Gaussian's range [−9, 0] more densely, and exact at 0.
+/// on a dense grid and on the Gaussian's range [−9, 0] more densely, exact at 0, and NaN at NaN.
 #[test]
 fn exp_lanes_within_two_ulp() {
     use gsph::Real;
@@ -630,6 +630,9 @@ fn exp_lanes_within_two_ulp() {
     }
     assert_eq!(f64::exp_lanes(&[0.0; N]), [1.0; N]);
     assert_eq!(f32::exp_lanes(&[0.0; N]), [1.0; N]);
+    // A non-finite argument is not hidden as a small exponential.
+    assert!(f64::exp_lanes(&[f64::NAN; N]).iter().all(|e| e.is_nan()));
+    assert!(f32::exp_lanes(&[f32::NAN; N]).iter().all(|e| e.is_nan()));
 }
 
 /// The same for the Gaussian in f32 (the polynomial by Horner's scheme there), over a grid of
