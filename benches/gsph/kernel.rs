@@ -30,47 +30,6 @@ fn bench_one<K: Kernel<f64>>(c: &mut Criterion, k: K) {
     g.finish();
 }
 
-/// `(∂W/∂r(r, h_i), ∂W/∂r(r, h_j))` at σ = √2 for N pairs with h_j/h_i in [0.95, 1.05]: by
-/// [`Kernel::dw_dr_pair_inv_h`] and by [`Kernel::dw_dr_pair_batch`] (8 lanes, the force loop's).
-fn bench_pair<K: Kernel<f64>>(c: &mut Criterion, k: K) {
-    const LANES: usize = 8;
-    let inv_hi = 1.0 / std::f64::consts::SQRT_2;
-    let s = k.support() / inv_hi;
-    let rs: Vec<f64> = (0..N).map(|i| s * (i as f64 + 0.5) / N as f64).collect();
-    let inv_hj: Vec<f64> = (0..N)
-        .map(|i| inv_hi / (0.95 + 0.1 * ((i * 37) % N) as f64 / N as f64))
-        .collect();
-    let mut g = c.benchmark_group("kernel/dw_dr_pair/2d");
-    g.throughput(Throughput::Elements(N as u64));
-    g.bench_function(format!("{}/single", k.name()), |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for (&r, &hj) in black_box(&rs).iter().zip(black_box(&inv_hj)) {
-                let (a, b) = k.dw_dr_pair_inv_h::<2>(r, black_box(inv_hi), hj);
-                acc += a + b;
-            }
-            acc
-        })
-    });
-    g.bench_function(format!("{}/batch{LANES}", k.name()), |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for (r, hj) in black_box(&rs)
-                .chunks_exact(LANES)
-                .zip(black_box(&inv_hj).chunks_exact(LANES))
-            {
-                let (r, hj): (&[f64; LANES], &[f64; LANES]) =
-                    (r.try_into().unwrap(), hj.try_into().unwrap());
-                let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
-                k.dw_dr_pair_batch::<2, LANES>(LANES, r, black_box(inv_hi), hj, &mut a, &mut b);
-                acc += a.iter().sum::<f64>() + b.iter().sum::<f64>();
-            }
-            acc
-        })
-    });
-    g.finish();
-}
-
 /// `e^x` over x in [−9, 0] (the Gaussian's range): `f64::exp` against `Real::exp_lanes` (8 lanes).
 fn bench_exp(c: &mut Criterion) {
     const LANES: usize = 8;
@@ -97,8 +56,6 @@ fn bench_exp(c: &mut Criterion) {
 /// Registers the kernel benchmarks.
 pub fn benches(c: &mut Criterion) {
     bench_exp(c);
-    bench_pair(c, Gaussian);
-    bench_pair(c, WendlandC2);
     bench_one(c, Gaussian);
     bench_one(c, CubicSpline);
     bench_one(c, WendlandC2);

@@ -96,38 +96,6 @@ impl<T: Real> Kernel<T> for Gaussian {
             s * pow_d::<T, D>(hinv_j) * hinv_j * (T::c(-2.0) * qj * ej),
         )
     }
-    /// [`Kernel::dw_dr_pair_inv_h`] lane by lane with both exponentials from
-    /// [`Real::exp_lanes`] (vector instructions, within 2 ulp of `exp`): the values differ from
-    /// `dw_dr_pair_inv_h`'s by round-off (a few ulp).
-    #[inline(always)]
-    fn dw_dr_pair_batch<const D: usize, const N: usize>(
-        &self,
-        _n: usize,
-        r: &[T; N],
-        hinv_i: T,
-        hinv_j: &[T; N],
-        dw_i: &mut [T; N],
-        dw_j: &mut [T; N],
-    ) {
-        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
-        let (three, zero) = (T::c(3.0), T::zero());
-        let (mut qi, mut qj) = ([zero; N], [zero; N]);
-        let (mut xi, mut xj) = ([zero; N], [zero; N]);
-        for k in 0..N {
-            (qi[k], qj[k]) = (r[k] * hinv_i, r[k] * hinv_j[k]);
-            (xi[k], xj[k]) = (-(qi[k] * qi[k]), -(qj[k] * qj[k]));
-        }
-        let (ei, ej) = (T::exp_lanes(&xi), T::exp_lanes(&xj));
-        let s: T = self.sigma(D);
-        let si = s * pow_d::<T, D>(hinv_i) * hinv_i;
-        for k in 0..N {
-            let sj = s * pow_d::<T, D>(hinv_j[k]) * hinv_j[k];
-            let di = si * (T::c(-2.0) * qi[k] * ei[k]);
-            let dj = sj * (T::c(-2.0) * qj[k] * ej[k]);
-            dw_i[k] = if qi[k] < three { di } else { zero };
-            dw_j[k] = if qj[k] < three { dj } else { zero };
-        }
-    }
     /// [`Kernel::dw_dr_inv_h`] lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
     #[inline(always)]
     fn dw_dr_inv_h_batch<const D: usize, const N: usize>(&self, r: &[T; N], hinv: T) -> [T; N] {

@@ -126,27 +126,6 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
         (f, df)
     }
 
-    /// [`Kernel::dw_dr_pair_inv_h`] for a batch of pairs of one particle i:
-    /// `(dw_i[k], dw_j[k]) = dw_dr_pair_inv_h(r[k], hinv_i, hinv_j[k])` for `k < n` (up to
-    /// round-off where a kernel overrides it); lanes `k ≥ n` hold finite inputs and get
-    /// unspecified outputs. Default: lane by lane; kernels override it to keep the lanes in
-    /// vector registers.
-    #[inline(always)]
-    fn dw_dr_pair_batch<const D: usize, const N: usize>(
-        &self,
-        n: usize,
-        r: &[T; N],
-        hinv_i: T,
-        hinv_j: &[T; N],
-        dw_i: &mut [T; N],
-        dw_j: &mut [T; N],
-    ) {
-        let _ = n;
-        for k in 0..N {
-            (dw_i[k], dw_j[k]) = self.dw_dr_pair_inv_h::<D>(r[k], hinv_i, hinv_j[k]);
-        }
-    }
-
     /// (W, ∂W/∂r) together.
     #[inline]
     fn w_dw_dr<const D: usize>(&self, r: T, h: T) -> (T, T) {

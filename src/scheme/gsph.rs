@@ -31,11 +31,12 @@ use rayon::prelude::*;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density};
+use crate::domain::Image;
 use crate::error::{Error, Result, positive};
 use crate::interpolant::{DensityInterpolant, PairLine, Point};
 use crate::kernel::Kernel;
 use crate::limiter::{Limiter, Minmod};
-use crate::neighbours::{EntrySlots, Neighbours, Pair, PairOnce, Positioned};
+use crate::neighbours::{Neighbours, Pair, PairOnce, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 use crate::riemann::{RiemannSolver, State};
@@ -315,20 +316,15 @@ where
         };
         let once = PairOnce::new(nb);
 
-        // Pass 1: the pairs each particle owns, in batches ([`OwnedPairs`]), compiled for the
-        // best instruction set the CPU has (runtime dispatch).
+        // Pass 1: the pairs each particle owns.
         let zero = (T::zero(), T::zero());
-        let arch = pulp::Arch::new();
         nb.try_for_each_entries(pairs, zero, |i, mut slots| -> Result<()> {
-            arch.dispatch(OwnedPairs {
-                scheme: self,
-                step: &step,
-                i,
-                pk,
-                nb,
-                once: &once,
-                slots: &mut slots,
-            })
+            for pair in nb.pairs(i, pk) {
+                if once.owns(i, &pair) {
+                    slots[pair.entry] = self.pair_term(&step, i, pk, &pair)?.unwrap_or(zero);
+                }
+            }
+            Ok(())
         })?;
         // Pass 2: sum every entry, owned or read from the reverse entry (P* B is symmetric,
         // u* changes sign with e).
@@ -367,300 +363,114 @@ struct PairStep<T> {
     shock: Option<T>,
 }
 
-/// Pairs per batch of the force loop: two 256-bit vectors of `f64`, one of `f32`.
-const LANES: usize = 8;
-
-/// Up to [`LANES`] pairs owned by one particle i, structure of arrays: for pair k the
-/// geometry, the neighbour's values (through the pair's image) and both particles' velocity
-/// and gradients projected on e = x_ij / r. Unused lanes hold finite values whose results are
-/// discarded.
-#[derive(Clone, Copy, Debug)]
-struct PairBatch<T> {
-    len: usize,
-    entry: [usize; LANES],
-    j: [usize; LANES],
-    r: [T; LANES],
-    inv_r: [T; LANES],
-    inv_h_j: [T; LANES],
-    h_j: [T; LANES],
-    /// 1/ρ_j.
-    vol_j: [T; LANES],
-    rho_j: [T; LANES],
-    p_j: [T; LANES],
-    c_j: [T; LANES],
-    /// u_L = image(v_j)·e, u_R = v_i·e.
-    u_l: [T; LANES],
-    u_r: [T; LANES],
-    /// ∇ρ·e of i and of j.
-    grho_i: [T; LANES],
-    grho_j: [T; LANES],
-    /// ∇P·e of i and of j (second order).
-    gp_i: [T; LANES],
-    gp_j: [T; LANES],
-    /// e·(∇v)·e of i and of j (second order).
-    gu_i: [T; LANES],
-    gu_j: [T; LANES],
-}
-
-impl<T: Real> PairBatch<T> {
-    fn new() -> Self {
-        let one = [T::one(); LANES];
-        Self {
-            len: 0,
-            entry: [0; LANES],
-            j: [0; LANES],
-            r: one,
-            inv_r: one,
-            inv_h_j: one,
-            h_j: one,
-            vol_j: one,
-            rho_j: one,
-            p_j: one,
-            c_j: one,
-            u_l: one,
-            u_r: one,
-            grho_i: one,
-            grho_j: one,
-            gp_i: one,
-            gp_j: one,
-            gu_i: one,
-            gu_j: one,
-        }
-    }
-
-    /// Appends pair `pair` (r > 0) of particle a = pk[i] with neighbour b = pk[pair.j]; the
-    /// density slopes when `slopes`, the pressure and velocity slopes when `second`.
-    #[inline(always)]
-    fn push<const D: usize>(
-        &mut self,
-        a: &Packed<T, D>,
-        b: &Packed<T, D>,
-        pair: &Pair<'_, T, D>,
-        slopes: bool,
-        second: bool,
-    ) {
-        let (k, im) = (self.len, pair.image);
-        let inv_r = T::one() / pair.r;
-        let e = pair.xij * inv_r;
-        self.entry[k] = pair.entry;
-        self.j[k] = pair.j;
-        self.r[k] = pair.r;
-        self.inv_r[k] = inv_r;
-        self.inv_h_j[k] = b.inv_h;
-        self.h_j[k] = b.h;
-        self.vol_j[k] = b.inv_rho;
-        self.rho_j[k] = b.rho;
-        self.p_j[k] = b.p;
-        self.c_j[k] = b.c;
-        self.u_r[k] = a.v.dot(&e);
-        self.u_l[k] = im.vector(&b.v).dot(&e);
-        let zero = T::zero();
-        (self.grho_i[k], self.grho_j[k]) = if slopes {
-            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
-        } else {
-            (zero, zero)
-        };
-        if second {
-            self.gp_i[k] = a.grad_p.dot(&e);
-            self.gp_j[k] = im.vector(&b.grad_p).dot(&e);
-            self.gu_i[k] = e.dot(&(a.grad_v * e));
-            self.gu_j[k] = e.dot(&(im.tensor(&b.grad_v) * e));
-        }
-        self.len = k + 1;
-    }
-}
-
-/// Pass 1 of the force loop for one particle i: the pair terms of the entries i owns
-/// ([`PairOnce`]), written to `slots`. A [`pulp::WithSimd`] operation, so that the batch loops
-/// are compiled (and auto-vectorised) for the instruction set detected at run time.
-struct OwnedPairs<'a, 'b, G, T: Real, const D: usize> {
-    scheme: &'a G,
-    step: &'a PairStep<T>,
-    i: usize,
-    pk: &'a [Packed<T, D>],
-    nb: &'a Neighbours<T, D>,
-    once: &'a PairOnce<'a>,
-    slots: &'a mut EntrySlots<'b, (T, T)>,
-}
-
-impl<K, I, S, L, T, const D: usize> pulp::WithSimd for OwnedPairs<'_, '_, Gsph<K, I, S, L>, T, D>
-where
-    T: Real,
-    K: Kernel<T>,
-    I: DensityInterpolant<T>,
-    S: RiemannSolver<T>,
-    L: Limiter<T>,
-{
-    type Output = Result<()>;
-
-    #[inline(always)]
-    fn with_simd<V: pulp::Simd>(self, _simd: V) -> Result<()> {
-        let (g, i, pk) = (self.scheme, self.i, self.pk);
-        let a = &pk[i];
-        let second = g.order == Order::Second;
-        let slopes = second || I::NEEDS_SLOPES;
-        let mut batch = PairBatch::new();
-        for pair in self.nb.pairs(i, pk) {
-            // r = 0 (a particle's own mirror image) has no direction and no term.
-            if !self.once.owns(i, &pair) || pair.r <= T::zero() {
-                continue;
-            }
-            batch.push(a, &pk[pair.j], &pair, slopes, second);
-            if batch.len == LANES {
-                g.batch_terms(self.step, i, a, &batch, self.slots)?;
-                batch.len = 0;
-            }
-        }
-        if batch.len > 0 {
-            g.batch_terms(self.step, i, a, &batch, self.slots)?;
-        }
-        Ok(())
-    }
-}
-
 impl<K, I, S, L> Gsph<K, I, S, L> {
-    /// The pair terms of a batch of particle a = pk[i]'s pairs, written to `slots`: for pair
-    /// (i, j) with neighbour b seen through the pair's image,
-    /// (P*_ij B_ij / r, P*_ij B_ij u*_ij) with
+    /// The pair term of particle i's entry `pair` (neighbour b = pk[j] seen through the pair's
+    /// image): (P*_ij B_ij / r, P*_ij B_ij u*_ij) with
     /// B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j), so that the pair adds
-    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work; nothing (the buffer's
-    /// zero) when both kernels vanish. P*, u* solve the Riemann problem along e = x_ij / r
-    /// between j (left) and i (right), with the states of [`reconstruct`] at second order.
-    ///
-    /// Each stage is a loop over the lanes (kernel derivatives, volumes, reconstruction,
-    /// the terms) that the compiler vectorises; the Riemann solves run lane by lane. Every
-    /// lane performs the floating-point operations of a single pair in the same order, so the
-    /// terms do not depend on the batching or on the instruction set.
+    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work; `None` for r = 0 or
+    /// when both kernels vanish. P*, u* solve the Riemann problem along e = x_ij / r between
+    /// j (left) and i (right), with the states of [`reconstruct`] at second order.
     #[inline(always)]
-    fn batch_terms<T: Real, const D: usize>(
+    fn pair_term<T: Real, const D: usize>(
         &self,
         step: &PairStep<T>,
         i: usize,
-        a: &Packed<T, D>,
-        bt: &PairBatch<T>,
-        slots: &mut EntrySlots<'_, (T, T)>,
-    ) -> Result<()>
+        pk: &[Packed<T, D>],
+        pair: &Pair<'_, T, D>,
+    ) -> Result<Option<(T, T)>>
     where
         K: Kernel<T>,
         I: DensityInterpolant<T>,
         S: RiemannSolver<T>,
         L: Limiter<T>,
     {
-        let zero = T::zero();
-        let n = bt.len;
-        let mut dwi = [zero; LANES];
-        let mut dwj = [zero; LANES];
-        self.kernel.dw_dr_pair_batch::<D, LANES>(
-            n,
-            &bt.r,
-            a.inv_h,
-            &bt.inv_h_j,
-            &mut dwi,
-            &mut dwj,
+        let (j, im, r) = (pair.j, pair.image, pair.r);
+        let (a, b) = (&pk[i], &pk[j]);
+        if r <= T::zero() {
+            return Ok(None);
+        }
+        let (dwi, dwj) = self.kernel.dw_dr_pair_inv_h::<D>(r, a.inv_h, b.inv_h);
+        if dwi == T::zero() && dwj == T::zero() {
+            return Ok(None);
+        }
+        let second = self.order == Order::Second;
+        let inv_r = T::one() / r;
+        let e = pair.xij * inv_r;
+        let (vol_i, vol_j) = (a.inv_rho, b.inv_rho);
+        let grad_rho = if I::NEEDS_SLOPES || second {
+            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
+        } else {
+            (T::zero(), T::zero())
+        };
+        let line = PairLine {
+            v_i: vol_i,
+            v_j: vol_j,
+            dv_i: -grad_rho.0 * vol_i * vol_i,
+            dv_j: -grad_rho.1 * vol_j * vol_j,
+            r,
+        };
+        let vols = self.interpolant.volumes(&line, a.h, b.h);
+        let u_r = a.v.dot(&e);
+        let u_l = im.vector(&b.v).dot(&e);
+        let mut states = (
+            State {
+                rho: b.rho,
+                p: b.p,
+                u: u_l,
+            },
+            State {
+                rho: a.rho,
+                p: a.p,
+                u: u_r,
+            },
         );
-        let (mut v2_i, mut v2_j, mut s_star) = ([zero; LANES], [zero; LANES], [zero; LANES]);
-        let vol_i = a.inv_rho;
-        for k in 0..LANES {
-            let line = PairLine {
-                v_i: vol_i,
-                v_j: bt.vol_j[k],
-                dv_i: -bt.grho_i[k] * vol_i * vol_i,
-                dv_j: -bt.grho_j[k] * bt.vol_j[k] * bt.vol_j[k],
-                r: bt.r[k],
+        let first_only = match step.shock {
+            Some(f) => u_l - u_r > f * a.c.min(b.c),
+            None => false,
+        };
+        if second && !first_only {
+            let slopes = PairSlopes {
+                e,
+                r,
+                inv_r,
+                s_star: vols.s_star,
+                grad_rho,
             };
-            let vols = self.interpolant.volumes(&line, a.h, bt.h_j[k]);
-            (v2_i[k], v2_j[k], s_star[k]) = (vols.v2_i, vols.v2_j, vols.s_star);
+            states = reconstruct(
+                &self.limiter,
+                step.dt,
+                step.shock.is_some(),
+                a,
+                b,
+                im,
+                &slopes,
+                states,
+            );
         }
-        let (mut rho_l, mut p_l, mut u_l) = (bt.rho_j, bt.p_j, bt.u_l);
-        let (mut rho_r, mut p_r, mut u_r) = ([a.rho; LANES], [a.p; LANES], bt.u_r);
-        if self.order == Order::Second {
-            for k in 0..LANES {
-                let first_only = match step.shock {
-                    Some(f) => bt.u_l[k] - bt.u_r[k] > f * a.c.min(bt.c_j[k]),
-                    None => false,
-                };
-                let lane = LaneSlopes {
-                    r: bt.r[k],
-                    inv_r: bt.inv_r[k],
-                    s_star: s_star[k],
-                    c: (a.c, bt.c_j[k]),
-                    grad_rho: (bt.grho_i[k], bt.grho_j[k]),
-                    grad_p: (bt.gp_i[k], bt.gp_j[k]),
-                    grad_u: (bt.gu_i[k], bt.gu_j[k]),
-                };
-                let first = (
-                    State {
-                        rho: bt.rho_j[k],
-                        p: bt.p_j[k],
-                        u: bt.u_l[k],
-                    },
-                    State {
-                        rho: a.rho,
-                        p: a.p,
-                        u: bt.u_r[k],
-                    },
-                );
-                let (left, right) =
-                    reconstruct(&self.limiter, step.dt, step.shock.is_some(), &lane, first);
-                if !first_only {
-                    (rho_l[k], p_l[k], u_l[k]) = (left.rho, left.p, left.u);
-                    (rho_r[k], p_r[k], u_r[k]) = (right.rho, right.p, right.u);
-                }
-            }
-        }
-        let (mut p_star, mut u_star) = ([zero; LANES], [zero; LANES]);
-        let mut live = [false; LANES];
-        for k in 0..n {
-            if dwi[k] == zero && dwj[k] == zero {
-                continue;
-            }
-            let left = State {
-                rho: rho_l[k],
-                p: p_l[k],
-                u: u_l[k],
-            };
-            let right = State {
-                rho: rho_r[k],
-                p: p_r[k],
-                u: u_r[k],
-            };
-            let star = self
-                .solver
-                .solve(&left, &right, step.gamma)
-                .map_err(|failure| Error::Riemann {
-                    i,
-                    j: bt.j[k],
-                    failure,
-                    when: None,
-                })?;
-            (p_star[k], u_star[k], live[k]) = (star.p, star.u, true);
-        }
-        let (mut f_r, mut f_u) = ([zero; LANES], [zero; LANES]);
-        for k in 0..LANES {
-            let f = p_star[k] * (v2_i[k] * dwi[k] + v2_j[k] * dwj[k]);
-            (f_r[k], f_u[k]) = (f * bt.inv_r[k], f * u_star[k]);
-        }
-        for k in 0..n {
-            if live[k] {
-                slots[bt.entry[k]] = (f_r[k], f_u[k]);
-            }
-        }
-        Ok(())
+        let (left, right) = states;
+        let star = self
+            .solver
+            .solve(&left, &right, step.gamma)
+            .map_err(|failure| Error::Riemann {
+                i,
+                j,
+                failure,
+                when: None,
+            })?;
+        let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
+        Ok(Some((f * inv_r, f * star.u)))
     }
 }
 
-/// What the reconstruction of one pair reads: Δs = r, 1/r, the interface s* from the pair
-/// midpoint towards i, the sound speeds (c_i, c_j) and the slopes along e of ρ, P and the
-/// normal velocity, (q'_i, q'_j) = (∇q_i·e, ∇q_j·e), e·(∇v)·e for the velocity.
+/// The pair geometry the reconstruction reads: e = x_ij / r, r, 1/r, the interface s* from
+/// the pair midpoint towards i, and the density slopes along e (∇ρ_i·e, ∇ρ_j·e).
 #[derive(Clone, Copy, Debug)]
-struct LaneSlopes<T> {
+struct PairSlopes<T: Real, const D: usize> {
+    e: SVector<T, D>,
     r: T,
     inv_r: T,
     s_star: T,
-    c: (T, T),
     grad_rho: (T, T),
-    grad_p: (T, T),
-    grad_u: (T, T),
 }
 
 /// I02's second-order, limited, time-centred Riemann states (left = j, right = i) from the
@@ -671,19 +481,22 @@ struct LaneSlopes<T> {
 /// falls back to the particle value. With `zero_opposite_slopes` (the I02 constraints) velocity
 /// slopes of opposite sign are zeroed.
 #[inline(always)]
-fn reconstruct<T: Real, L: Limiter<T>>(
+#[allow(clippy::too_many_arguments)]
+fn reconstruct<T: Real, const D: usize, L: Limiter<T>>(
     limiter: &L,
     dt: T,
     zero_opposite_slopes: bool,
-    g: &LaneSlopes<T>,
+    a: &Packed<T, D>,
+    b: &Packed<T, D>,
+    im: &Image<T, D>,
+    g: &PairSlopes<T, D>,
     (mut left, mut right): (State<T>, State<T>),
 ) -> (State<T>, State<T>) {
     let half = T::c(0.5);
-    let (r, inv_r) = (g.r, g.inv_r);
+    let (e, r, inv_r) = (&g.e, g.r, g.inv_r);
     let (u_l, u_r) = (left.u, right.u);
-    let (rho_l, rho_r, p_l, p_r) = (left.rho, right.rho, left.p, right.p);
-    let tau_i = (g.c.0 * dt).min(r);
-    let tau_j = (g.c.1 * dt).min(r);
+    let tau_i = (a.c * dt).min(r);
+    let tau_j = (b.c * dt).min(r);
     let off_r = g.s_star - half * r + half * tau_i;
     let off_l = g.s_star + half * r - half * tau_j;
     let lim = |dq: T, gi: T, gj: T| {
@@ -693,14 +506,15 @@ fn reconstruct<T: Real, L: Limiter<T>>(
         )
     };
     let (grho_i, grho_j) = g.grad_rho;
-    let (si, sj) = lim(rho_r - rho_l, grho_i, grho_j);
-    right.rho = traced(rho_r, si, off_r, true);
-    left.rho = traced(rho_l, sj, off_l, true);
-    let (gpi, gpj) = g.grad_p;
-    let (si, sj) = lim(p_r - p_l, gpi, gpj);
-    right.p = traced(p_r, si, off_r, true);
-    left.p = traced(p_l, sj, off_l, true);
-    let (gui, guj) = g.grad_u;
+    let (si, sj) = lim(a.rho - b.rho, grho_i, grho_j);
+    right.rho = traced(a.rho, si, off_r, true);
+    left.rho = traced(b.rho, sj, off_l, true);
+    let (gpi, gpj) = (a.grad_p.dot(e), im.vector(&b.grad_p).dot(e));
+    let (si, sj) = lim(a.p - b.p, gpi, gpj);
+    right.p = traced(a.p, si, off_r, true);
+    left.p = traced(b.p, sj, off_l, true);
+    let gui = e.dot(&(a.grad_v * e));
+    let guj = e.dot(&(im.tensor(&b.grad_v) * e));
     let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
     if zero_opposite_slopes && si * sj < T::zero() {
         si = T::zero();

@@ -556,57 +556,6 @@ fn pair_derivative_matches_two_single_derivatives() {
     all_kernels_dims!(run);
 }
 
-/// `Kernel::dw_dr_pair_batch` gives, lane by lane, the values of `dw_dr_pair_inv_h` (every
-/// kernel and dimension, f64 and f32, full and partial batches), for separations over the support
-/// and beyond and `h_j/h_i` in [0.5, 2]: bit for bit for the polynomial kernels (the default
-/// method); for the Gaussian, whose batch takes both exponentials from `Real::exp_lanes`, within
-/// 8 ε of the derivative's magnitude, and exactly zero outside the support as the single call.
-#[test]
-fn pair_derivative_batch_matches_pair_derivative() {
-    fn lanes<T: gsph::Real, K: Kernel<T> + Default, const D: usize>() {
-        const N: usize = 8;
-        let k = K::default();
-        let hinv_i = T::c(1.0 / 0.7);
-        for case in 0..200usize {
-            let n = 1 + case % N;
-            let mut r = [T::one(); N];
-            let mut hinv_j = [T::one(); N];
-            for l in 0..n {
-                let t = ((case * N + l) * 7919 % 1000) as f64 / 1000.0;
-                r[l] = T::c(0.7 * 3.5 * t);
-                let ratio = if l % 2 == 0 {
-                    0.9 + 0.2 * t
-                } else {
-                    0.5 + 1.5 * t
-                };
-                hinv_j[l] = hinv_i / T::c(ratio);
-            }
-            let (mut a, mut b) = ([T::zero(); N], [T::zero(); N]);
-            k.dw_dr_pair_batch::<D, N>(n, &r, hinv_i, &hinv_j, &mut a, &mut b);
-            for l in 0..n {
-                let (ea, eb) = k.dw_dr_pair_inv_h::<D>(r[l], hinv_i, hinv_j[l]);
-                let tol = if k.name() == "gaussian" {
-                    T::c(8.0) * T::eps()
-                } else {
-                    T::zero()
-                };
-                for (x, e) in [(a[l], ea), (b[l], eb)] {
-                    assert!(
-                        (x - e).abs() <= tol * e.abs(),
-                        "{} D={D} lane {l} of {n}: {x} vs {e}",
-                        k.name()
-                    );
-                }
-            }
-        }
-    }
-    fn run<K: Kernel<f64> + Kernel<f32> + Default, const D: usize>() {
-        lanes::<f64, K, D>();
-        lanes::<f32, K, D>();
-    }
-    all_kernels_dims!(run);
-}
-
 /// `Real::exp_lanes` is within 2 ulp of `exp` over its domain (f64: [−708, 0], f32: [−87, 0]),
 /// on a dense grid and on the Gaussian's range [−9, 0] more densely, exact at 0, and NaN at NaN.
 #[test]
