@@ -2,8 +2,9 @@
 //!
 //! ρ_i = Σ_j m_j W(r_ij, h_i) (self term included) and, in [`HMode::Adaptive`],
 //! h_i = η (m_i / ρ_i)^{1/D} solved together with the sum by a safeguarded Newton iteration on
-//! F(h) = ρ(h) − m_i (η/h)^D, to |Δh| ≤ tol · h. No grad-h terms are used by the schemes built
-//! on it (a stated choice: standard SPH here is the classic Eq. 10 form of the paper).
+//! F(h) = ρ(h) − m_i (η/h)^D, to |Δh| ≤ tol · h. [`compute_density_dh`] also returns ∂ρ_i/∂h_i,
+//! from which standard SPH forms its grad-h factor Ω_i (on by default,
+//! [`crate::StandardSph::grad_h`]).
 //! Each particle is solved independently (gather form), in parallel with rayon; the result does
 //! not depend on the number of threads.
 

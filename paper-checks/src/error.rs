@@ -22,6 +22,8 @@ pub enum Error {
     Usage(String),
     /// An eigenvalue solver did not converge.
     Eigen(faer::linalg::evd::EvdError),
+    /// A panic inside a run, caught so that a long run matrix records it as a failed run.
+    Panic(String),
 }
 
 /// `Result` with [`Error`].
@@ -46,6 +48,7 @@ impl fmt::Display for Error {
             Error::Plot(s) => write!(f, "plot error: {s}"),
             Error::Usage(s) => write!(f, "{s}"),
             Error::Eigen(e) => write!(f, "eigenvalue solver: {e:?}"),
+            Error::Panic(s) => write!(f, "panic: {s}"),
         }
     }
 }
@@ -66,13 +69,6 @@ impl From<gsph::Error> for Error {
     }
 }
 
-/// For callers that keep `String` errors (the `speed-accuracy` binary).
-impl From<Error> for String {
-    fn from(e: Error) -> Self {
-        e.to_string()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,7 +82,10 @@ mod tests {
         assert_eq!(e.to_string(), "/x/y.csv: gone");
         assert!(std::error::Error::source(&e).is_some());
         assert_eq!(Error::Plot("bad".into()).to_string(), "plot error: bad");
-        let s: String = Error::Usage("--nx needs a value".into()).into();
-        assert_eq!(s, "--nx needs a value");
+        assert_eq!(
+            Error::Usage("--nx needs a value".into()).to_string(),
+            "--nx needs a value"
+        );
+        assert_eq!(Error::Panic("index 3".into()).to_string(), "panic: index 3");
     }
 }

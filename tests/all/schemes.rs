@@ -342,6 +342,48 @@ fn time_step_collapse_is_reported() {
     assert_eq!(sim.step(), 0);
 }
 
+/// A step collapse names the particle that limits the step, for both criteria. Courant: one
+/// particle with 1000 times the others' sound speed has signal speed 2c against at most c + c_j
+/// for its neighbours, so its step is the smallest by a factor near 2. Force criterion
+/// (Courant disabled by a huge number): the particle of largest |a_i|/h_i among the evaluated
+/// accelerations.
+#[test]
+fn time_step_collapse_names_the_limiting_particle() {
+    let limiter = |sim: &mut Simulation<f64, 2, StandardSph<CubicSpline>>| match sim
+        .advance(10.0)
+        .unwrap_err()
+    {
+        Error::TimeStepCollapse { index, .. } => index,
+        e => panic!("unexpected {e}"),
+    };
+    let (domain, eos, mut p) = random_box::<2>(5, 16, 0.0, 1.2);
+    p.u[37] *= 1e6;
+    let config = RunConfig {
+        dt_min: 1.0,
+        force_factor: 1e9,
+        ..no_sort()
+    };
+    let sph = StandardSph::new(CubicSpline, 1.2);
+    let mut sim = Simulation::new(sph, domain, eos, p, config).unwrap();
+    assert_eq!(limiter(&mut sim), 37);
+
+    let (domain, eos, p) = random_box::<2>(5, 16, 0.0, 1.2);
+    let mut sph = StandardSph::new(CubicSpline, 1.2);
+    sph.courant = 1e9;
+    let config = RunConfig {
+        dt_min: 1.0,
+        ..no_sort()
+    };
+    let mut sim = Simulation::new(sph, domain, eos, p, config).unwrap();
+    sim.evaluate().unwrap();
+    let (a, h) = (&sim.derivatives().a, &sim.particles().h);
+    let expected = (0..a.len())
+        .max_by(|&i, &j| (a[i].norm() / h[i]).total_cmp(&(a[j].norm() / h[j])))
+        .unwrap();
+    assert_ne!(expected, 0);
+    assert_eq!(limiter(&mut sim), expected);
+}
+
 /// A Riemann solver that fails (here: the exact solver allowed a single Newton step on the Sod
 /// tube) stops the run with an error naming the pair, the step and the time.
 #[test]

@@ -6,7 +6,7 @@
 //! Measured (f64; L1(ρ) at N = 300 / 600 / 1200):
 //! sph (M4, η = 2) 6.27e-3 / 3.15e-3 / 1.55e-3; cw03 (M4, η = 2) 7.93e-3 / 4.79e-3 / 2.85e-3;
 //! gsph1 1.04e-2 / 6.42e-3 / 3.83e-3; gsph2 (linear) 5.06e-3 / 2.61e-3 / 1.32e-3;
-//! gsph2 (cubic) 4.28e-3 / 2.06e-3 / 1.03e-3.
+//! gsph2 (cubic) 4.28e-3 / 2.07e-3 / 1.04e-3.
 //!
 //! The shock and the contact limit L1 to first order, so the error of a scheme without
 //! dissipation at the contact (standard SPH) or with second-order states (gsph2) falls as N⁻¹;
@@ -163,9 +163,9 @@ fn minmod_gives_the_lowest_sod_error_of_the_limiters() {
     }
 }
 
-/// gsph2 with the adaptive solver gives the exact solver's L1(ρ) to 1 % (issue 13's criterion)
-/// at every resolution: its PVRS branch answers only pairs with `P_max/P_min < 2`, and its error
-/// there is second order in the wave strength, small against the discretisation error.
+/// gsph2 with the adaptive solver gives the exact solver's L1(ρ) to 1 % at every resolution: its
+/// PVRS branch answers only weak pairs (|P_pv − P_K| ≤ 0.1 P_K on both sides, P* error ≤ 5e-3
+/// relative, `riemann::adaptive`), small against the discretisation error of L1(ρ).
 #[test]
 fn adaptive_solver_sod_l1_matches_exact() {
     let results: Vec<[f64; 2]> = std::thread::scope(|s| {

@@ -388,3 +388,47 @@ fn riemann_failures_convert() {
         ));
     }
 }
+
+/// Scheme parameters out of range are refused by `Simulation::new` with the parameter's name:
+/// a zero or NaN force-kernel scale (which would give zero or NaN forces), a NaN or zero Courant
+/// number (which would disable or freeze the step), a negative viscosity.
+#[test]
+fn scheme_parameters_are_validated() {
+    use gsph::interpolant::Linear;
+    use gsph::kernel::Gaussian;
+    use gsph::riemann::Exact;
+    use gsph::{Gsph, Order};
+    let i02 = || Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5);
+    let name = |r: Result<(), Error>| match r {
+        Err(Error::InvalidParameter { name, .. }) => name,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    };
+    let gsph_run = |s: Gsph<Gaussian, Linear, Exact>| {
+        let (domain, eos, p) = sim_parts();
+        Simulation::new(s, domain, eos, p, RunConfig::default()).map(|_| ())
+    };
+    let sph_run = |s: StandardSph<CubicSpline>| {
+        let (domain, eos, p) = sim_parts();
+        Simulation::new(s, domain, eos, p, RunConfig::default()).map(|_| ())
+    };
+    for (value, field) in [(0.0, "kernel_scale"), (f64::NAN, "kernel_scale")] {
+        let mut s = i02();
+        s.kernel_scale = value;
+        assert_eq!(name(gsph_run(s)), field);
+    }
+    for value in [f64::NAN, 0.0, -0.3] {
+        let mut s = i02();
+        s.courant = value;
+        assert_eq!(name(gsph_run(s)), "courant");
+        let mut s = StandardSph::new(CubicSpline, 1.2);
+        s.courant = value;
+        assert_eq!(name(sph_run(s)), "courant");
+    }
+    let mut s = StandardSph::new(CubicSpline, 1.2);
+    s.viscosity.alpha = -1.0;
+    assert_eq!(name(sph_run(s)), "alpha");
+    let mut s = StandardSph::new(CubicSpline, 1.2);
+    s.viscosity.beta = f64::NAN;
+    assert_eq!(name(sph_run(s)), "beta");
+    assert!(gsph_run(i02()).is_ok() && sph_run(StandardSph::new(CubicSpline, 1.2)).is_ok());
+}

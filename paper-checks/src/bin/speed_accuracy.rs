@@ -33,6 +33,7 @@ use gsph::timing::task_times;
 use gsph::{Real, RunConfig};
 use paper_checks::fig2;
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
+use paper_checks::{Error, Result};
 
 const HELP: &str = "\
 speed-accuracy: error against wall time for scheme x solver x interpolant x order x
@@ -165,7 +166,7 @@ struct Outcome {
 /// End of the damping test, in sound-crossing times.
 const DAMPING_T_END: f64 = 4.0;
 
-fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result<Outcome, String> {
+fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let spec = variant.spec;
     let precision = variant.precision;
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -205,31 +206,24 @@ fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result
     }
 }
 
-fn panic_message(e: Box<dyn std::any::Any + Send>) -> String {
-    format!(
-        "panic: {}",
+fn panic_message(e: Box<dyn std::any::Any + Send>) -> Error {
+    Error::Panic(
         e.downcast_ref::<String>()
             .cloned()
             .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default()
+            .unwrap_or_default(),
     )
 }
 
 /// Sod at `n` particles with `spec` in precision `T`, to [`T_END`].
-fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome, String> {
+fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome> {
     let sod = ShockTube::sod();
-    let tube = sod
-        .scene::<T, 1>(n, spec.eta(1))
-        .map_err(|e| e.to_string())?;
+    let tube = sod.scene::<T, 1>(n, spec.eta(1))?;
     let n = tube.particles.len();
-    let mut sim = spec
-        .simulation(tube, RunConfig::default())
-        .map_err(|e| e.to_string())?;
+    let mut sim = spec.simulation(tube, RunConfig::default())?;
     let before = task_times();
     let start = Instant::now();
-    let steps = sim
-        .run_until(T_END, &mut |_| true)
-        .map_err(|e| e.to_string())?;
+    let steps = sim.run_until(T_END, &mut |_| true)?;
     let wall = start.elapsed().as_secs_f64();
     let cpu = match (before, task_times()) {
         (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
@@ -248,7 +242,7 @@ fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome, String> {
     })
 }
 
-fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outcome, String> {
+fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let spec = variant.spec;
     let precision = variant.precision;
     // A panic inside the library must not end a long matrix: it becomes a failed run.
@@ -268,7 +262,7 @@ struct Row {
     test: Test,
     variant: Variant,
     n_requested: usize,
-    result: Result<Outcome, String>,
+    result: Result<Outcome>,
     pareto: bool,
 }
 
@@ -352,7 +346,7 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 );
             }
             Err(e) => {
-                let _ = writeln!(s, ",,,,,,,,,,,,,,,0,{}", csv_escape(e));
+                let _ = writeln!(s, ",,,,,,,,,,,,,,,0,{}", csv_escape(&e.to_string()));
             }
         }
     }
@@ -644,7 +638,7 @@ struct Opts {
     threads: usize,
 }
 
-fn parse() -> Result<Option<Opts>, String> {
+fn parse() -> Result<Option<Opts>> {
     let mut out = PathBuf::from("out/speed-accuracy");
     let mut quick = false;
     let mut max_n = None;
@@ -653,14 +647,17 @@ fn parse() -> Result<Option<Opts>, String> {
     let mut threads = 1usize;
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
-        let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value"));
-        let mut number = |name: &str, min: usize| -> Result<usize, String> {
+        let mut value = |name: &str| {
+            it.next()
+                .ok_or_else(|| Error::Usage(format!("{name} needs a value")))
+        };
+        let mut number = |name: &str, min: usize| -> Result<usize> {
             let s = value(name)?;
             let n: usize = s
                 .parse()
-                .map_err(|e| format!("bad value '{s}' for {name}: {e}"))?;
+                .map_err(|e| Error::Usage(format!("bad value '{s}' for {name}: {e}")))?;
             if n < min {
-                return Err(format!("{name} {n}: must be at least {min}"));
+                return Err(Error::Usage(format!("{name} {n}: must be at least {min}")));
             }
             Ok(n)
         };
@@ -673,7 +670,11 @@ fn parse() -> Result<Option<Opts>, String> {
             "--max-n" => max_n = Some(number("--max-n", 100)?),
             "--max-nx" => max_nx = Some(number("--max-nx", 16)?),
             "--threads" => threads = number("--threads", 1)?,
-            other => return Err(format!("unknown argument '{other}' (see --help)")),
+            other => {
+                return Err(Error::Usage(format!(
+                    "unknown argument '{other}' (see --help)"
+                )));
+            }
         }
     }
     Ok(Some(Opts {
@@ -696,16 +697,16 @@ fn main() {
     }
 }
 
-fn real_main() -> Result<(), String> {
+fn real_main() -> Result<()> {
     let Some(opts) = parse()? else {
         println!("{HELP}");
         return Ok(());
     };
-    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads)
         .build()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::Usage(format!("thread pool: {e}")))?;
     let mut sod_ladder = vec![];
     let mut n = 100;
     while n <= opts.max_n {
@@ -793,10 +794,9 @@ fn real_main() -> Result<(), String> {
         fronts.push((test, front));
     }
     let csv = opts.out.join("speed_accuracy.csv");
-    write_csv(&csv, &rows).map_err(|e| format!("{}: {e}", csv.display()))?;
+    write_csv(&csv, &rows).map_err(|e| Error::io(&csv, e))?;
     let png = opts.out.join("speed_accuracy.png");
-    render(&figure(&rows, &fronts, &damping_vars, opts.threads), &png)
-        .map_err(|e| e.to_string())?;
+    render(&figure(&rows, &fronts, &damping_vars, opts.threads), &png)?;
 
     // Summary: the largest resolution of every variant, and the fronts.
     println!(
