@@ -84,7 +84,8 @@ pub struct RunArgs {
     pub ends: Option<Ends>,
 
     /// End time [default: per scene: sod 0.2, Toro's times for toro1-5, shear 1, KHI 2 τ_KH,
-    /// density steps the sound crossing time of the light slab, damping 4 t_sc = 2π].
+    /// density steps the sound crossing time of the light slab, damping 4 t_sc = 2π,
+    /// blob 8 τ_cc].
     #[arg(long, value_name = "T")]
     pub t_end: Option<f64>,
 

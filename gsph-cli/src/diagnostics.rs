@@ -3,7 +3,8 @@
 //!
 //! Columns: `step, t, dt, mass, p_x[, p_y[, p_z]], energy, mass_drift, momentum_drift,
 //! energy_drift` and the metric (`l1_rho` for shock tubes, `mode_amplitude` for the shear layer,
-//! the KHI scenes and the damping test, `max_speed` for the density steps), where mass_drift = (M − M₀)/M₀, momentum_drift = |P − P₀| (P₀ is often
+//! the KHI scenes and the damping test, `max_speed` for the density steps, `cloud_fraction` for the
+//! blob), where mass_drift = (M − M₀)/M₀, momentum_drift = |P − P₀| (P₀ is often
 //! zero) and energy_drift = (E − E₀)/|E₀|, E kinetic plus thermal. The metric reads x, v and
 //! the ρ, h of the last density evaluation (for the I02 step, at the start of the last step).
 

@@ -661,6 +661,7 @@ fn command_line_parses_into_params() {
 #[test]
 fn every_scene_runs() {
     for (scene, res) in [
+        (SceneName::Toro1, 60),
         (SceneName::Toro2, 60),
         (SceneName::Toro3, 60),
         (SceneName::Toro4, 60),
@@ -697,6 +698,102 @@ fn every_scene_runs() {
         let mass_drift = last[last.len() - 4];
         assert!(mass_drift.abs() < 1e-6, "{scene}: mass drift {mass_drift}");
     }
+}
+
+/// An arbitrary tube (`tube` with `--left`, `--right`, `--gamma`) runs in 3-D: the total mass is
+/// conserved to round-off and the momentum across the tube (z) stays at round-off, since the
+/// states and the lattice are uniform across it.
+#[test]
+fn arbitrary_tube_runs_in_3d() {
+    let dir = scratch("tube-3d");
+    let p = Params {
+        scene: Some(SceneName::Tube),
+        dim: Some(3),
+        n: Some(6000),
+        left: Some([1.0, 0.0, 1.0]),
+        right: Some([0.25, 0.0, 0.1795]),
+        gamma: Some(1.4),
+        scheme: Some("sph".into()),
+        max_steps: Some(3),
+        quiet: Some(true),
+        out: Some(dir.clone()),
+        ..Params::default()
+    };
+    let o = go(p, None).unwrap();
+    assert_eq!(o.step, 3);
+    let cols = csv_columns(&dir.join(DIAGNOSTICS));
+    assert_eq!(cols["step"], [0.0, 1.0, 2.0, 3.0]);
+    assert!(
+        cols["mass_drift"].iter().all(|d| d.abs() < 1e-14),
+        "{:?}",
+        cols["mass_drift"]
+    );
+    // No force along the walls of the tube's cross-section.
+    assert!(
+        cols["p_z"].iter().all(|p| p.abs() < 1e-12),
+        "{:?}",
+        cols["p_z"]
+    );
+    assert!(cols["l1_rho"].iter().all(|e| e.is_finite()));
+}
+
+/// A write killed before its rename leaves a partial `checkpoint.bin.tmp` and the previous
+/// checkpoint intact: the restart reads the intact one and continues bit for bit like a run that
+/// was never interrupted.
+#[test]
+fn a_killed_checkpoint_write_leaves_the_previous_checkpoint() {
+    let straight = scratch("atomic-straight");
+    go(
+        Params {
+            max_steps: Some(6),
+            ..sod(&straight, "gsph2")
+        },
+        None,
+    )
+    .unwrap();
+    let dir = scratch("atomic-split");
+    go(
+        Params {
+            max_steps: Some(3),
+            ..sod(&dir, "gsph2")
+        },
+        None,
+    )
+    .unwrap();
+    let ckpt = dir.join(CHECKPOINT);
+    let good = std::fs::read(&ckpt).unwrap();
+    // What a kill between write and rename leaves: the new bytes, cut short, beside the old file.
+    let mut tmp = ckpt.as_os_str().to_owned();
+    tmp.push(".tmp");
+    std::fs::write(&tmp, &good[..good.len() / 2]).unwrap();
+    assert_eq!(std::fs::read(&ckpt).unwrap(), good);
+    go(
+        Params {
+            max_steps: Some(6),
+            ..sod(&dir, "gsph2")
+        },
+        Some(&dir),
+    )
+    .unwrap();
+    let canonical = "gsph2/exact/linear/minmod";
+    let a = read_checkpoint::<f64, 1>(&straight.join(CHECKPOINT), canonical).state;
+    let b = read_checkpoint::<f64, 1>(&ckpt, canonical).state;
+    assert_eq!((a.step, b.step), (6, 6));
+    assert_eq!(bits(&a.particles.u), bits(&b.particles.u));
+    assert_eq!(
+        a.particles
+            .x
+            .iter()
+            .map(|x| x[0].to_bits())
+            .collect::<Vec<_>>(),
+        b.particles
+            .x
+            .iter()
+            .map(|x| x[0].to_bits())
+            .collect::<Vec<_>>()
+    );
+    // The completed write replaced the partial temporary file.
+    assert!(!std::path::Path::new(&tmp).exists());
 }
 
 /// The columns of a CSV file by header name.
