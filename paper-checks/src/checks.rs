@@ -4,7 +4,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{fig1, fig2, fig3, fig5, fig6, fig7, stability};
+use crate::{ablation, fig1, fig2, fig3, fig5, fig6, fig7, stability};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,7 +58,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 8] = [
+pub static CHECKS: [Check; 9] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -101,6 +101,12 @@ pub static CHECKS: [Check; 8] = [
         about: "linear spectrum of a lattice at rest (faer; pairing chart kernel x eta),\n\
                 Toro's tests 1-5 for every scheme and solver, limiter oscillations at Sod",
         run: |_, out| stability::check(&stability::Config::standard()?, out),
+    },
+    Check {
+        name: "ablation",
+        about: "the fig1 force for momentum equation x kernel x force-kernel width x eta:\n\
+                which factor moves the spurious force (like against like)",
+        run: |_, out| ablation::check(out),
     },
 ];
 

@@ -3,6 +3,7 @@
 //! (set-up and run), analysis (measured quantities), rows (the paper's claims with thresholds)
 //! and output (CSV and PNG); [`checks::CHECKS`] lists the figures the binary runs.
 
+pub mod ablation;
 pub mod checks;
 pub mod error;
 pub mod fig1;

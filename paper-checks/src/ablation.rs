@@ -1,0 +1,547 @@
+//! Ablation of Fig. 1: which ingredient of Godunov SPH removes the spurious force at a density
+//! step in pressure equilibrium.
+//!
+//! The scene and the metric are those of [`crate::fig1`]: one force evaluation on lattices with
+//! a density step R : 1 (R = 2, 10; 1-D and 2-D) at uniform pressure, and the peak of the
+//! row-mean normal acceleration in physical units P₀/(ρ_l Δ_l) ([`Profile::peak_physical`],
+//! independent of η), at the figure's finest light resolution a = 41.
+//!
+//! # Factors
+//!
+//! - **Momentum equation**: Eq. 10 SPH (`sph/…/gradh=off`), grad-h SPH (`sph`), the simplest
+//!   GSPH (CW03: the SPH momentum equation with P* from a Riemann solver, `cw03/exact`), and
+//!   I02's Eq. 17 with V²_ij from the point (1/ρ_i ρ_j-type, no convolution), linear or cubic
+//!   interpolant of 1/ρ (`gsph1/exact/<interpolant>`).
+//! - **Kernel**: M4, Wendland C2, Wendland C4, Gaussian for the SPH forms; I02's interpolants
+//!   and σ are derived for the Gaussian only.
+//! - **Force-kernel width**: h for the SPH forms, σh with σ = 1 or √2 for I02
+//!   ([`gsph::Gsph::kernel_scale`]). I02 with the point interpolant and σ = 1 is the simplest
+//!   GSPH with the Gaussian kernel, so that cell is the CW03 entry.
+//! - **η** = 1.2, 1.5, 2.0 (h = η (m/ρ)^{1/D}).
+//!
+//! # Effects
+//!
+//! The effect of a factor is the ratio of the peak at one level to the peak at a reference
+//! level with every other factor equal (like against like), summarised per case by its range
+//! over the other factors' levels ([`effects`]). Static state: P* = P₀ for every pair (the
+//! Riemann problems are contacts), so the solver and the order do not enter.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::fig1::{Case, Profile, profile};
+use crate::plot::{Cell, Figure, Panel, Series, Style};
+use crate::report::{Cmp, Row};
+
+/// Light resolution of the ablation (the finest of [`crate::fig1::Config::default`]).
+pub const A: usize = 41;
+/// The η levels.
+pub const ETAS: [f64; 3] = [1.2, 1.5, 2.0];
+/// The kernels of the SPH forms (spec tokens).
+pub const KERNELS: [&str; 4] = ["m4", "wendland-c2", "wendland-c4", "gaussian"];
+/// The SPH-form momentum equations.
+pub const SPH_FORMS: [Equation; 3] = [Equation::Eq10, Equation::GradH, Equation::Cw03];
+/// I02's interpolants of 1/ρ.
+pub const INTERPOLANTS: [&str; 3] = ["point", "linear", "cubic"];
+
+/// The momentum equation of a variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Equation {
+    /// Eq. 10 SPH (no grad-h terms).
+    Eq10,
+    /// SPH with grad-h terms.
+    GradH,
+    /// The simplest GSPH (SPH momentum equation, P* of the exact solver).
+    Cw03,
+    /// I02's Eq. 17 with the named interpolant of 1/ρ.
+    I02(&'static str),
+}
+
+impl Equation {
+    /// Short name in rows and CSV.
+    pub fn name(&self) -> String {
+        match self {
+            Equation::Eq10 => "eq10".into(),
+            Equation::GradH => "gradh".into(),
+            Equation::Cw03 => "cw03".into(),
+            Equation::I02(i) => format!("i02-{i}"),
+        }
+    }
+}
+
+/// One cell of the matrix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    pub equation: Equation,
+    pub kernel: &'static str,
+    /// Force-kernel scale σ (1 for the SPH forms).
+    pub sigma: f64,
+    pub eta: f64,
+}
+
+impl Variant {
+    /// The scheme spec of the variant ([`gsph::select`]).
+    pub fn spec(&self) -> String {
+        let (k, e) = (self.kernel, self.eta);
+        match self.equation {
+            Equation::Eq10 => format!("sph/kernel={k}/eta={e}/gradh=off"),
+            Equation::GradH => format!("sph/kernel={k}/eta={e}"),
+            Equation::Cw03 => format!("cw03/exact/kernel={k}/eta={e}"),
+            Equation::I02(i) => {
+                let s = if self.sigma == 1.0 { "1" } else { "sqrt2" };
+                format!("gsph1/exact/{i}/eta={e}/sigma={s}")
+            }
+        }
+    }
+}
+
+/// Every variant of the matrix: the SPH forms × kernels × η, then I02 × interpolant × σ × η
+/// without the point form at σ = 1 (the CW03 Gaussian entry).
+pub fn variants() -> Vec<Variant> {
+    let mut out = Vec::new();
+    for equation in SPH_FORMS {
+        for kernel in KERNELS {
+            for eta in ETAS {
+                out.push(Variant {
+                    equation,
+                    kernel,
+                    sigma: 1.0,
+                    eta,
+                });
+            }
+        }
+    }
+    for i in INTERPOLANTS {
+        for sigma in [1.0, std::f64::consts::SQRT_2] {
+            if i == "point" && sigma == 1.0 {
+                continue;
+            }
+            for eta in ETAS {
+                out.push(Variant {
+                    equation: Equation::I02(i),
+                    kernel: "gaussian",
+                    sigma,
+                    eta,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// A variant measured on one case.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    pub variant: Variant,
+    pub case: Case,
+    pub profile: Profile,
+}
+
+impl Entry {
+    /// The peak force in P₀/(ρ_l Δ_l).
+    pub fn peak(&self) -> f64 {
+        self.profile.peak_physical()
+    }
+}
+
+/// The four cases: 1-D and 2-D, 1:2 and 1:10, at [`A`].
+pub fn cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for dim in [1, 2] {
+        for ratio in [2.0, 10.0] {
+            out.push(Case { dim, ratio, a: A });
+        }
+    }
+    out
+}
+
+/// Measures `variants` on every case.
+pub fn measure(cases: &[Case], variants: &[Variant]) -> Result<Vec<Entry>> {
+    let mut out = Vec::new();
+    for &case in cases {
+        for variant in variants.iter().cloned() {
+            let profile = profile(&variant.spec(), case)?;
+            out.push(Entry {
+                variant,
+                case,
+                profile,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The peak of the variant `v` on `case` (None if it was not measured).
+fn peak_of(entries: &[Entry], case: Case, v: &Variant) -> Option<f64> {
+    // I02's point form at σ = 1 is the CW03 Gaussian entry.
+    let v = if v.equation == Equation::I02("point") && v.sigma == 1.0 {
+        &Variant {
+            equation: Equation::Cw03,
+            ..v.clone()
+        }
+    } else {
+        v
+    };
+    entries
+        .iter()
+        .find(|e| e.case == case && &e.variant == v)
+        .map(Entry::peak)
+}
+
+/// One like-against-like comparison: the factor, its two levels, and the peak ratio
+/// level / reference for each setting of the other factors.
+#[derive(Clone, Debug)]
+pub struct Effect {
+    pub factor: &'static str,
+    pub level: String,
+    pub reference: String,
+    pub case: Case,
+    /// (the other factors, ratio)
+    pub ratios: Vec<(String, f64)>,
+}
+
+impl Effect {
+    fn range(&self) -> (f64, f64) {
+        self.ratios
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, r)| {
+                (lo.min(*r), hi.max(*r))
+            })
+    }
+}
+
+/// The like-against-like effects of every factor on `case`.
+pub fn effects(entries: &[Entry], case: Case) -> Vec<Effect> {
+    let sqrt2 = std::f64::consts::SQRT_2;
+    let mut out = Vec::new();
+    let mut push =
+        |factor, level: String, reference: String, pairs: Vec<(String, Variant, Variant)>| {
+            let ratios = pairs
+                .into_iter()
+                .filter_map(|(what, a, b)| {
+                    Some((
+                        what,
+                        peak_of(entries, case, &a)? / peak_of(entries, case, &b)?,
+                    ))
+                })
+                .collect();
+            out.push(Effect {
+                factor,
+                level,
+                reference,
+                case,
+                ratios,
+            });
+        };
+    let i02 = |i: &'static str, sigma: f64, eta: f64| Variant {
+        equation: Equation::I02(i),
+        kernel: "gaussian",
+        sigma,
+        eta,
+    };
+    let sph = |equation: Equation, kernel: &'static str, eta: f64| Variant {
+        equation,
+        kernel,
+        sigma: 1.0,
+        eta,
+    };
+    // V² of I02 against the point form, at the same width and η.
+    for i in ["linear", "cubic"] {
+        let pairs = [1.0, sqrt2]
+            .iter()
+            .flat_map(|&s| {
+                ETAS.map(|e| {
+                    (
+                        format!("sigma={s:.3} eta={e}"),
+                        i02(i, s, e),
+                        i02("point", s, e),
+                    )
+                })
+            })
+            .collect();
+        push("V2 interpolant", i.to_string(), "point".into(), pairs);
+    }
+    // Force-kernel width √2h against h, at the same V² and η.
+    let pairs = INTERPOLANTS
+        .iter()
+        .flat_map(|&i| ETAS.map(|e| (format!("{i} eta={e}"), i02(i, sqrt2, e), i02(i, 1.0, e))))
+        .collect();
+    push("force-kernel width", "sqrt2 h".into(), "h".into(), pairs);
+    // Kernel of Eq. 10 SPH against M4, at the same η.
+    for k in &KERNELS[1..] {
+        let pairs = ETAS
+            .map(|e| {
+                (
+                    format!("eta={e}"),
+                    sph(Equation::Eq10, k, e),
+                    sph(Equation::Eq10, "m4", e),
+                )
+            })
+            .to_vec();
+        push("kernel (Eq. 10 SPH)", k.to_string(), "m4".into(), pairs);
+    }
+    // η 2.0 against 1.2 for every momentum equation and kernel.
+    let mut pairs = Vec::new();
+    for equation in SPH_FORMS {
+        for k in KERNELS {
+            pairs.push((
+                format!("{} {k}", equation.name()),
+                sph(equation, k, 2.0),
+                sph(equation, k, 1.2),
+            ));
+        }
+    }
+    for i in INTERPOLANTS {
+        for s in [1.0, sqrt2] {
+            pairs.push((
+                format!("i02-{i} sigma={s:.3}"),
+                i02(i, s, 2.0),
+                i02(i, s, 1.2),
+            ));
+        }
+    }
+    push("eta", "2.0".into(), "1.2".into(), pairs);
+    // The momentum equation at the same kernel (Gaussian), width h and η, against Eq. 10.
+    for (name, eq) in [
+        ("gradh", Equation::GradH),
+        ("cw03", Equation::Cw03),
+        ("i02-linear", Equation::I02("linear")),
+        ("i02-cubic", Equation::I02("cubic")),
+    ] {
+        let pairs = ETAS
+            .map(|e| {
+                (
+                    format!("gaussian eta={e}"),
+                    sph(eq, "gaussian", e),
+                    sph(Equation::Eq10, "gaussian", e),
+                )
+            })
+            .to_vec();
+        push(
+            "momentum equation (Gaussian at h)",
+            name.into(),
+            "eq10".into(),
+            pairs,
+        );
+    }
+    out
+}
+
+/// η of the paper's I02 scheme (the library's default for the GSPH families).
+pub const PAPER_ETA: f64 = 1.5;
+
+/// The three I02 variants of the paper's configuration (Gaussian, σ = √2, η = 1.5) that differ
+/// only in V²: point, linear, cubic.
+pub fn paper_variants() -> Vec<Variant> {
+    INTERPOLANTS
+        .iter()
+        .map(|&i| Variant {
+            equation: Equation::I02(i),
+            kernel: "gaussian",
+            sigma: std::f64::consts::SQRT_2,
+            eta: PAPER_ETA,
+        })
+        .collect()
+}
+
+/// The asserted rows: at the paper's configuration ([`paper_variants`]) the linear and the cubic
+/// V² give a smaller peak force than the point form, on every case. The threshold is the
+/// no-effect value 1; the measurement's own scatter is round-off (the scene's two mirror-image
+/// interfaces agree to 2e-14, rows of [`crate::fig1`]), so the point form itself, whose ratio
+/// is 1, fails these rows.
+pub fn asserted_rows(entries: &[Entry], cases: &[Case]) -> Vec<Row> {
+    let v = paper_variants();
+    let mut out = Vec::new();
+    for &case in cases {
+        let tag = format!("{}-D 1:{}", case.dim, case.ratio);
+        let Some(point) = peak_of(entries, case, &v[0]) else {
+            continue;
+        };
+        for w in &v[1..] {
+            let Some(peak) = peak_of(entries, case, w) else {
+                continue;
+            };
+            let Equation::I02(name) = w.equation else {
+                continue;
+            };
+            out.push(Row::new(
+                "ablation",
+                w.spec(),
+                format!(
+                    "{tag}: the {name} V2 (Eq. 17) lowers the spurious force below the point form \
+                     at the same kernel, width sqrt2 h and eta = {PAPER_ETA}"
+                ),
+                format!("peak force ratio {name} / point (a={})", case.a),
+                peak / point,
+                Cmp::Below(1.0),
+            ));
+        }
+    }
+    out
+}
+
+/// The rows of the ablation: the asserted rows, then each effect's range per case (reported).
+pub fn rows(entries: &[Entry], cases: &[Case]) -> Vec<Row> {
+    let mut out = asserted_rows(entries, cases);
+    for &case in cases {
+        let tag = format!("{}-D 1:{}", case.dim, case.ratio);
+        for e in effects(entries, case) {
+            let (lo, hi) = e.range();
+            for (value, end) in [(lo, "min"), (hi, "max")] {
+                out.push(Row::new(
+                    "ablation",
+                    format!("{} {} / {}", e.factor, e.level, e.reference),
+                    format!(
+                        "{tag}: peak force ratio, other factors equal ({} settings)",
+                        e.ratios.len()
+                    ),
+                    format!("{end} over the other factors (a={})", case.a),
+                    value,
+                    Cmp::Info,
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The series of the figure: (label, equation, kernel, σ).
+const PLOTTED: [(&str, Equation, &str, f64); 8] = [
+    ("Eq. 10 SPH, M4", Equation::Eq10, "m4", 1.0),
+    ("Eq. 10 SPH, Gaussian", Equation::Eq10, "gaussian", 1.0),
+    ("CW03 = I02 point, h", Equation::Cw03, "gaussian", 1.0),
+    (
+        "I02 point, sqrt2 h",
+        Equation::I02("point"),
+        "gaussian",
+        std::f64::consts::SQRT_2,
+    ),
+    ("I02 linear, h", Equation::I02("linear"), "gaussian", 1.0),
+    (
+        "I02 linear, sqrt2 h",
+        Equation::I02("linear"),
+        "gaussian",
+        std::f64::consts::SQRT_2,
+    ),
+    ("I02 cubic, h", Equation::I02("cubic"), "gaussian", 1.0),
+    (
+        "I02 cubic, sqrt2 h",
+        Equation::I02("cubic"),
+        "gaussian",
+        std::f64::consts::SQRT_2,
+    ),
+];
+
+/// `ablation_fig1.png`: the peak force against η per case, one line per momentum equation,
+/// V² and width (dashed: width h, solid: √2 h).
+fn figure(entries: &[Entry], cases: &[Case]) -> Figure {
+    let cells = cases
+        .iter()
+        .enumerate()
+        .map(|(panel, &case)| {
+            let series: Vec<Series> = PLOTTED
+                .iter()
+                .enumerate()
+                .map(|(k, &(label, equation, kernel, sigma))| Series {
+                    label: label.into(),
+                    points: ETAS
+                        .iter()
+                        .filter_map(|&eta| {
+                            let v = Variant {
+                                equation,
+                                kernel,
+                                sigma,
+                                eta,
+                            };
+                            peak_of(entries, case, &v).map(|p| (eta, p))
+                        })
+                        .collect(),
+                    style: if sigma == 1.0 && k >= 2 {
+                        Style::Dashed
+                    } else {
+                        Style::LineMarkers
+                    },
+                    colour: k,
+                })
+                .collect();
+            let top = series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+                .fold(0.0, f64::max);
+            // The legend (first panel only) sits in a band above the data.
+            let legend = panel == 0;
+            Cell::Chart(Panel {
+                title: format!("{}-D, 1:{} (a = {})", case.dim, case.ratio, case.a),
+                x_label: "eta".into(),
+                y_label: "peak |a_n| rho_l Delta_l / P".into(),
+                log_x: false,
+                log_y: false,
+                x_range: Some((1.1, 2.1)),
+                y_range: Some((0.0, if legend { 2.6 } else { 1.05 } * top)),
+                series,
+                legend,
+            })
+        })
+        .collect();
+    Figure {
+        title: "Fig. 1 ablation: spurious force at a density step by momentum equation, V2 and \
+                force-kernel width"
+            .into(),
+        rows: 2,
+        cols: 2,
+        cell_px: (900, 620),
+        cells,
+    }
+}
+
+/// Writes `ablation_fig1.csv` (every variant on every case), `ablation_effects.csv` and
+/// `ablation_fig1.png`.
+pub fn write_outputs(entries: &[Entry], cases: &[Case], dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut csv = String::from(
+        "equation,kernel,sigma,eta,dim,ratio,a,spec,peak_physical,first_light_a_n,net_force\n",
+    );
+    for e in entries {
+        let v = &e.variant;
+        csv.push_str(&format!(
+            "{},{},{:.6},{},{},{},{},{},{:.9e},{:.9e},{:.3e}\n",
+            v.equation.name(),
+            v.kernel,
+            v.sigma,
+            v.eta,
+            e.case.dim,
+            e.case.ratio,
+            e.case.a,
+            v.spec(),
+            e.peak(),
+            e.profile.first_light,
+            e.profile.net_force
+        ));
+    }
+    let path = dir.join("ablation_fig1.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    let mut csv = String::from("dim,ratio,factor,level,reference,other_factors,peak_ratio\n");
+    for &case in cases {
+        for e in effects(entries, case) {
+            for (what, r) in &e.ratios {
+                csv.push_str(&format!(
+                    "{},{},{},{},{},{},{:.9e}\n",
+                    case.dim, case.ratio, e.factor, e.level, e.reference, what, r
+                ));
+            }
+        }
+    }
+    let path = dir.join("ablation_effects.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    crate::plot::render(&figure(entries, cases), &dir.join("ablation_fig1.png"))
+}
+
+/// Runs the ablation, writes its outputs to `out` (if given) and returns its rows.
+pub fn check(out: Option<&Path>) -> Result<Vec<Row>> {
+    let cases = cases();
+    let entries = measure(&cases, &variants())?;
+    if let Some(dir) = out {
+        write_outputs(&entries, &cases, dir)?;
+    }
+    Ok(rows(&entries, &cases))
+}
