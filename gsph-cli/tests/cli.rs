@@ -273,16 +273,9 @@ fn snapshot_round_trips_f32_2d() {
     round_trip::<f32, 2, _>(StandardSph::new(CubicSpline, 1.2), 300, "round-trip-f32-2d");
 }
 
-#[test]
-fn pvd_lists_every_snapshot_with_its_time() {
-    let dir = scratch("pvd");
-    let p = Params {
-        t_end: Some(0.01),
-        snapshot_every: Some(0.004),
-        ..sod(&dir, "gsph2")
-    };
-    let o = go(p, None).unwrap();
-    assert_eq!(o.status, Status::Finished);
+/// The entries (time, file) of `series.pvd` in `dir`, after checking its Collection frame, and
+/// with every listed file read back as VTK.
+fn pvd_entries(dir: &Path) -> Vec<(f64, String)> {
     let text = std::fs::read_to_string(dir.join(SERIES)).unwrap();
     assert!(text.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\""));
     assert!(text.trim_end().ends_with("</Collection>\n</VTKFile>"));
@@ -298,14 +291,59 @@ fn pvd_lists_every_snapshot_with_its_time() {
             (attr("timestep").parse().unwrap(), attr("file"))
         })
         .collect();
+    for (k, (_, file)) in entries.iter().enumerate() {
+        assert_eq!(*file, format!("{}.vtu", snapshot::stem(k)));
+        assert!(Vtk::import(dir.join(file)).is_ok(), "{file}");
+    }
+    entries
+}
+
+#[test]
+fn pvd_lists_every_snapshot_with_its_time() {
+    let dir = scratch("pvd");
+    let p = Params {
+        t_end: Some(0.01),
+        snapshot_every: Some(0.004),
+        ..sod(&dir, "gsph2")
+    };
+    let o = go(p, None).unwrap();
+    assert_eq!(o.status, Status::Finished);
+    let entries = pvd_entries(&dir);
     // t = 0, 0.004, 0.008 and the end time 0.01.
     assert_eq!(entries.len(), 4);
     for (k, want) in [0.0, 0.004, 0.008, 0.01].iter().enumerate() {
         assert!((entries[k].0 - want).abs() < 1e-12, "{entries:?}");
-        assert_eq!(entries[k].1, format!("{}.vtu", snapshot::stem(k)));
-        assert!(Vtk::import(dir.join(&entries[k].1)).is_ok());
     }
     assert!((o.time - 0.01).abs() < 1e-12);
+}
+
+/// A 2-D shear-layer run gives the same kind of series: a snapshot every 0.03 to t = 0.09, each
+/// with every particle and the point fields of the format.
+#[test]
+fn shear_run_writes_a_time_series() {
+    let dir = scratch("pvd-shear");
+    let p = Params {
+        scene: Some(SceneName::Shear),
+        nx: Some(16),
+        t_end: Some(0.09),
+        snapshot_every: Some(0.03),
+        quiet: Some(true),
+        out: Some(dir.clone()),
+        ..Params::default()
+    };
+    let o = go(p, None).unwrap();
+    assert_eq!(o.status, Status::Finished);
+    let entries = pvd_entries(&dir);
+    assert_eq!(entries.len(), 4);
+    for (k, (t, file)) in entries.iter().enumerate() {
+        assert!((t - 0.03 * k as f64).abs() < 1e-12, "{entries:?}");
+        let (points, fields) = point_fields(&dir.join(file));
+        assert_eq!(as_f64(points).len(), 3 * 256);
+        let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
+        for want in ["rho", "P", "u", "v", "h", "m", "tag"] {
+            assert!(names.contains(&want), "{file}: {names:?}");
+        }
+    }
 }
 
 #[test]
