@@ -69,6 +69,12 @@ fn amplitude_metric() {
     assert_eq!(d.ratio[0], 1.0);
     assert_eq!(d.kinetic[0], 0.0);
     assert!(d.times.len() >= 2 && d.steps >= 1);
+    // The row drifts start at zero and stay below a row spacing over this short run.
+    assert_eq!(
+        (d.drift_upper[0], d.drift_lower[0], d.gap[0]),
+        (0.0, 0.0, 0.0)
+    );
+    assert!(d.gap.iter().all(|g| g.abs() < 1.0), "{:?}", d.gap);
     let synthetic = DampingRun {
         n: 1,
         steps: 2,
@@ -76,12 +82,17 @@ fn amplitude_metric() {
         times: vec![0.0, 1.0, 2.0],
         ratio: vec![1.0, 0.5, -0.5],
         kinetic: vec![0.0, 1.0, 2.0],
+        drift_upper: vec![0.0, 0.1, 0.2],
+        drift_lower: vec![0.0, -0.1, -0.2],
+        gap: vec![0.0, 0.2, 0.4],
     };
     assert!((synthetic.ratio_at(0.5) - 0.75).abs() < 1e-12);
     assert!((synthetic.first_zero() - 1.5).abs() < 1e-12);
     assert!((synthetic.first_below(0.2) - 1.3).abs() < 1e-12);
     assert!(synthetic.min_ratio() < 0.0);
     assert!(synthetic.ratio_at(3.0).is_nan());
+    assert!((synthetic.gap_at(1.5) - 0.3).abs() < 1e-12);
+    assert!((synthetic.drift_lower_at(0.5) + 0.05).abs() < 1e-12);
 }
 
 /// The scene: Eq. 19 and Eq. 20 agree at y = 0 in ξ_y, vanish at the walls, and the layout

@@ -26,6 +26,14 @@ pub struct DampingRun {
     pub ratio: Vec<f64>,
     /// Kinetic energy Σ ½ m v².
     pub kinetic: Vec<f64>,
+    /// Mean height of the upper (light) row next to the interface, minus its t = 0 value, in
+    /// units of the upper row spacing.
+    pub drift_upper: Vec<f64>,
+    /// The same for the lower (dense) row, in units of the lower row spacing.
+    pub drift_lower: Vec<f64>,
+    /// Opening of the interface: the distance between the two row means minus its t = 0
+    /// value, in units of the upper row spacing (> 0: the rows move apart).
+    pub gap: Vec<f64>,
 }
 
 impl DampingRun {
@@ -73,6 +81,18 @@ impl DampingRun {
     pub fn first_zero(&self) -> f64 {
         self.first_below(0.0)
     }
+    /// The upper row's drift at `t` (t_sc), in upper row spacings.
+    pub fn drift_upper_at(&self, t: f64) -> f64 {
+        self.at(&self.drift_upper, t)
+    }
+    /// The lower row's drift at `t` (t_sc), in lower row spacings.
+    pub fn drift_lower_at(&self, t: f64) -> f64 {
+        self.at(&self.drift_lower, t)
+    }
+    /// The interface opening at `t` (t_sc), in upper row spacings.
+    pub fn gap_at(&self, t: f64) -> f64 {
+        self.at(&self.gap, t)
+    }
     /// Smallest ratio of the run.
     pub fn min_ratio(&self) -> f64 {
         self.ratio.iter().copied().fold(f64::INFINITY, f64::min)
@@ -84,6 +104,20 @@ impl DampingRun {
 pub struct Snapshot {
     pub t: f64,
     pub points: Vec<(f64, f64, usize)>,
+}
+
+/// The mean heights of the upper and the lower row next to the interface.
+pub(super) fn row_means<T: Real>(p: &Particles<T, 2>, meta: &[Meta]) -> [f64; 2] {
+    let mut sum_y = [0.0f64; 2];
+    let mut cnt = [0usize; 2];
+    for i in 0..p.len() {
+        let md = meta[p.tag[i] as usize];
+        if md.row == 0 {
+            sum_y[md.layer as usize] += p.x[i][1].to_f64();
+            cnt[md.layer as usize] += 1;
+        }
+    }
+    [sum_y[0] / cnt[0] as f64, sum_y[1] / cnt[1] as f64]
 }
 
 /// The signed interface amplitude of the current state (positions by tag).

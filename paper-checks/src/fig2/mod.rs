@@ -56,6 +56,10 @@
 //! drift of a row, e.g. a gap opening, does not count), averaged over the two rows, and divided
 //! by its value at t = 0: a signed ratio that starts at 1 and is negative when the interface is
 //! inverted. The kinetic energy Σ ½ m v² (zero at t = 0) measures the motion that appears.
+//! What the amplitude removes is reported beside it: the drift of each interface row's mean
+//! height from t = 0 (in its layer's row spacing) and the opening of the interface, the change
+//! of the distance between the two row means (in upper row spacings). Asserted besides the
+//! paper's claims: both SPH forms have inverted the interface at 4 t_sc (ratio < 0).
 //!
 //! # Code
 //!

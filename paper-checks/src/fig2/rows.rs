@@ -93,6 +93,35 @@ pub fn rows(runs: &[SchemeRun]) -> Vec<Row> {
                 Cmp::Info,
             ));
         }
+        if name == "sph" || name == SPH_EQ10 {
+            out.push(Row::new(
+                "fig2",
+                name,
+                "SPH's interface is inverted at 4 t_sc (measured, beyond the paper's 'damped')",
+                format!("ratio at 4.0 t_sc ({n_tag})"),
+                d.ratio_at(4.0),
+                Cmp::Below(0.0),
+            ));
+        }
+        out.push(Row::new(
+            "fig2",
+            name,
+            "opening of the interface (row means; the amplitude removes it)",
+            "gap at 4 t_sc (upper row spacings)",
+            d.gap_at(4.0),
+            Cmp::Info,
+        ));
+        out.push(Row::new(
+            "fig2",
+            name,
+            format!(
+                "drift of the interface rows (dense row at 4 t_sc: {} of its spacing)",
+                crate::report::fmt_num(d.drift_lower_at(4.0))
+            ),
+            "light row's mean height at 4 t_sc - at 0 (upper row spacings)",
+            d.drift_upper_at(4.0),
+            Cmp::Info,
+        ));
         out.push(Row::new(
             "fig2",
             name,

@@ -9,7 +9,7 @@ use gsph::scene::two_layer::TwoLayer;
 use gsph::select::SchemeSpec;
 use gsph::{DynSimulation, Real, RunConfig};
 
-use super::analysis::{DampingRun, Meta, Snapshot, amplitude, kinetic};
+use super::analysis::{DampingRun, Meta, Snapshot, amplitude, kinetic, row_means};
 use super::{DAMPING, Equilibrium, GAMMA, SCHEMES, SNAPSHOTS, T_SC};
 use crate::error::{Error, Result};
 
@@ -38,11 +38,13 @@ fn meta(lay: &Layout) -> Vec<Meta> {
     meta
 }
 
-/// Runs a simulation of the scene (whose tags index `meta`) to `t_end` (t_sc), recording the amplitude ratio and the
-/// kinetic energy after every step and the particles at the snapshot times `snaps`.
+/// Runs a simulation of the scene (whose tags index `meta`) to `t_end` (t_sc), recording the
+/// amplitude ratio, the kinetic energy and the interface rows' drifts (`spacing`: the upper and
+/// lower row spacings) after every step and the particles at the snapshot times `snaps`.
 fn drive<T: Real>(
     sim: &mut dyn DynSimulation<T, 2>,
     meta: &[Meta],
+    spacing: [f64; 2],
     t_end: f64,
     snaps: &[f64],
     eq: Equilibrium,
@@ -57,6 +59,7 @@ fn drive<T: Real>(
         }
     }
     let a0 = amplitude(sim.particles(), meta);
+    let y0 = row_means(sim.particles(), meta);
     let mut run = DampingRun {
         n,
         steps: 0,
@@ -64,6 +67,9 @@ fn drive<T: Real>(
         times: Vec::new(),
         ratio: Vec::new(),
         kinetic: Vec::new(),
+        drift_upper: Vec::new(),
+        drift_lower: Vec::new(),
+        gap: Vec::new(),
     };
     let mut shots = Vec::new();
     let snap = |sim: &dyn DynSimulation<T, 2>| Snapshot {
@@ -92,12 +98,17 @@ fn drive<T: Real>(
         let times = &mut run.times;
         let ratio = &mut run.ratio;
         let kin = &mut run.kinetic;
+        let (up, low, gap) = (&mut run.drift_upper, &mut run.drift_lower, &mut run.gap);
         sim.run_until(stop * T_SC, &mut |s| {
             let t = s.time() / T_SC;
             if times.last().is_none_or(|&l| t > l) {
                 times.push(t);
                 ratio.push(amplitude(s.particles(), meta) / a0);
                 kin.push(kinetic(s.particles()));
+                let y = row_means(s.particles(), meta);
+                up.push((y[0] - y0[0]) / spacing[0]);
+                low.push((y[1] - y0[1]) / spacing[1]);
+                gap.push(((y[0] - y[1]) - (y0[0] - y0[1])) / spacing[0]);
             }
             true
         })?;
@@ -128,9 +139,13 @@ pub fn run_damping_full<T: Real>(
             "t_end must be positive, got {t_end_over_tsc}"
         )));
     }
-    let meta = meta(&Damping::layout(nx));
+    let layout = Damping::layout(nx);
+    let meta = meta(&layout);
+    // Each layer fills its half of the box (height π/2) with cell-centred rows.
+    let half = std::f64::consts::FRAC_PI_2;
+    let spacing = [half / layout.b as f64, half / layout.d as f64];
     let mut sim = spec.simulation(DAMPING.scene::<T>(nx, spec.eta(2))?, RunConfig::default())?;
-    drive(sim.as_mut(), &meta, t_end_over_tsc, snap_times, eq)
+    drive(sim.as_mut(), &meta, spacing, t_end_over_tsc, snap_times, eq)
 }
 
 /// The damping test in f64 (for speed–accuracy charts): ratio and kinetic energy over time.
