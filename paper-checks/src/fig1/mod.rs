@@ -55,8 +55,7 @@
 //!
 //! Asserted: Eq.-10 SPH repels the first light row (a_n > 0, every case) with a repulsion peak
 //! in [0.13, 0.26] at 1:2 (1-D and 2-D; [`SPH_PEAK_RANGE`], an independent calculation of
-//! Eq. 10 on this scene); its repulsion peak·h is independent of the resolution within 5 % over
-//! a = 17, 29, 41 (the force grows as 1/h); at **1:2**, the largest row force of I02 GSPH is
+//! Eq. 10 on this scene); at **1:2**, the largest row force of I02 GSPH is
 //! below Eq.-10 SPH's with both interpolants and at most half of it with the cubic in 2-D
 //! (ratios of physical accelerations). At 1:10 the ratios are reported, not asserted: at 1:10
 //! in 2-D I02 GSPH with the linear interpolant is measured *not* below Eq.-10 SPH (ratio 1.00;
@@ -75,6 +74,11 @@
 //! zero up to round-off: |a| h_l ρ_l/P₀ < 1e-10. Between 4 h_l and 8 h_l the Gaussian's truncation at 3h (W(3h)/W(0) = e⁻⁹ = 1.2e-4) and the h
 //! variation near the step leave a small tail, reported but not asserted.
 //!
+//! The peak·h of a sharp step is the same at a = 17, 29, 41 because the scene is built in units
+//! of the light spacing (reported, not asserted). What resolution does to the spurious force is
+//! measured on a step of fixed physical width instead ([`convergence`]): there it falls at
+//! second order for every scheme (asserted).
+//!
 //! # Code
 //!
 //! [`scene`] builds the lattices and evaluates each scheme once, [`analysis`] measures the
@@ -88,6 +92,7 @@ use crate::report::Row;
 use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 pub mod analysis;
+pub mod convergence;
 pub mod output;
 pub mod rows;
 pub mod scene;
@@ -112,8 +117,6 @@ pub const SLAB_ROWS: usize = 32;
 pub const NET_FORCE_BOUND: f64 = 1e-12;
 /// Bound on the far-field normalised acceleration (round-off).
 pub const FAR_BOUND: f64 = 1e-10;
-/// Resolution independence of the standard-SPH peak (max/min − 1) over three resolutions.
-pub const RESOLUTION_TOL: f64 = 0.05;
 /// The range of the Eq.-10 SPH repulsion peak a_n h_l ρ_l/P₀ for a 1:2 step, from an independent
 /// calculation of Eq. 10 on this scene.
 pub const SPH_PEAK_RANGE: (f64, f64) = (0.13, 0.26);
@@ -169,8 +172,12 @@ impl Default for Config {
 /// Runs Fig. 1 at `cfg`, writes the outputs to `out` (if given) and returns the rows.
 pub fn check(cfg: &Config, out: Option<&Path>) -> Result<Vec<Row>> {
     let profiles = all_profiles(cfg)?;
+    let series = convergence::measure(&convergence::RESOLUTIONS)?;
     if let Some(dir) = out {
         write_outputs(&profiles, dir)?;
+        convergence::write_csv(&series, dir)?;
     }
-    Ok(rows(&profiles))
+    let mut out = rows(&profiles);
+    out.extend(convergence::rows(&series));
+    Ok(out)
 }

@@ -3,9 +3,7 @@
 
 use super::analysis::Profile;
 use super::scene::labels;
-use super::{
-    CUBIC_2D_MAX_RATIO, FAR_BOUND, FAR_H, NET_FORCE_BOUND, RESOLUTION_TOL, SCHEMES, SPH_PEAK_RANGE,
-};
+use super::{CUBIC_2D_MAX_RATIO, FAR_BOUND, FAR_H, NET_FORCE_BOUND, SCHEMES, SPH_PEAK_RANGE};
 use crate::report::{Cmp, Row};
 use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
@@ -105,10 +103,13 @@ pub fn rows(profiles: &[Profile]) -> Vec<Row> {
                 out.push(Row::new(
                     "fig1",
                     reference,
-                    format!("{tag}: {what} force grows as 1/h (does not converge away)"),
+                    format!(
+                        "{tag}: {what} force grows as 1/h (the step scene is self-similar in a, \
+                         so this holds by construction; see the fixed-width convergence rows)"
+                    ),
                     format!("max/min - 1 of repulsion peak*h, a={}", a_list.join(",")),
                     hi / lo - 1.0,
-                    Cmp::Below(RESOLUTION_TOL),
+                    Cmp::Info,
                 ));
             }
         }
