@@ -1,5 +1,5 @@
-//! Ablation of Fig. 1: which ingredient of Godunov SPH removes the spurious force at a density
-//! step in pressure equilibrium.
+//! Ablation of Figs. 1 and 2: which ingredient of Godunov SPH removes the spurious force at a
+//! density step in pressure equilibrium, and which keeps the perturbed interface of Fig. 2.
 //!
 //! The scene and the metric are those of [`crate::fig1`]: one force evaluation on lattices with
 //! a density step R : 1 (R = 2, 10; 1-D and 2-D) at uniform pressure, and the peak of the
@@ -25,11 +25,20 @@
 //! level with every other factor equal (like against like), summarised per case by its range
 //! over the other factors' levels ([`effects`]). Static state: P* = P₀ for every pair (the
 //! Riemann problems are contacts), so the solver and the order do not enter.
+//!
+//! # Fig. 2
+//!
+//! The damping test of [`crate::fig2`] (N = 2520, to 4 t_sc) for a subset of the matrix
+//! ([`damping_variants`]: Eq. 10 SPH with each kernel, CW03 with the Gaussian, I02 first
+//! order with each V² and width, each at the three η): the interface amplitude ratio at 2.7 and
+//! 4 t_sc. Effects are differences of the ratio at 4 t_sc (the ratio changes sign when the
+//! interface inverts), like against like.
 
 use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::fig1::{Case, Profile, profile};
+use crate::fig2::DampingRun;
 use crate::plot::{Cell, Figure, Panel, Series, Style};
 use crate::report::{Cmp, Row};
 
@@ -80,6 +89,17 @@ pub struct Variant {
 }
 
 impl Variant {
+    /// `equation,kernel,sigma,eta` for the CSV files.
+    fn csv_fields(&self) -> String {
+        format!(
+            "{},{},{:.6},{}",
+            self.equation.name(),
+            self.kernel,
+            self.sigma,
+            self.eta
+        )
+    }
+
     /// The scheme spec of the variant ([`gsph::select`]).
     pub fn spec(&self) -> String {
         let (k, e) = (self.kernel, self.eta);
@@ -327,6 +347,159 @@ pub fn effects(entries: &[Entry], case: Case) -> Vec<Effect> {
     out
 }
 
+/// The variants of the Fig. 2 part: Eq. 10 SPH × kernel × η, CW03 with the Gaussian × η, I02
+/// × V² × width × η (the point form at σ = 1 being the CW03 entry).
+pub fn damping_variants() -> Vec<Variant> {
+    variants()
+        .into_iter()
+        .filter(|v| match v.equation {
+            Equation::Eq10 => true,
+            Equation::Cw03 => v.kernel == "gaussian",
+            Equation::GradH => false,
+            Equation::I02(_) => true,
+        })
+        .collect()
+}
+
+/// A variant's damping run.
+#[derive(Clone, Debug)]
+pub struct DampingEntry {
+    pub variant: Variant,
+    pub run: DampingRun,
+}
+
+/// Runs the damping test (to 4 t_sc at `nx` upper columns) for `variants`.
+pub fn measure_damping(nx: usize, variants: &[Variant]) -> Result<Vec<DampingEntry>> {
+    variants
+        .iter()
+        .map(|v| {
+            let spec = crate::variants::parse(&v.spec())?;
+            Ok(DampingEntry {
+                variant: v.clone(),
+                run: crate::fig2::run_damping(&spec, nx, 4.0)?,
+            })
+        })
+        .collect()
+}
+
+/// The damping run of `v` (the point form at σ = 1 is the CW03 entry).
+fn run_of<'a>(entries: &'a [DampingEntry], v: &Variant) -> Option<&'a DampingRun> {
+    let v = if v.equation == Equation::I02("point") && v.sigma == 1.0 {
+        &Variant {
+            equation: Equation::Cw03,
+            ..v.clone()
+        }
+    } else {
+        v
+    };
+    entries.iter().find(|e| &e.variant == v).map(|e| &e.run)
+}
+
+/// The rows of the Fig. 2 part: asserted, at the paper's configuration the linear and the cubic
+/// V² keep more of the interface at 4 t_sc than the point form (difference of the ratios > 0,
+/// the no-effect value; the runs are deterministic); reported, the range of each factor's
+/// effect over the other factors.
+pub fn damping_rows(entries: &[DampingEntry], nx: usize) -> Vec<Row> {
+    let sqrt2 = std::f64::consts::SQRT_2;
+    let r4 = |v: &Variant| run_of(entries, v).map(|r| r.ratio_at(4.0));
+    let i02 = |i: &'static str, sigma: f64, eta: f64| Variant {
+        equation: Equation::I02(i),
+        kernel: "gaussian",
+        sigma,
+        eta,
+    };
+    let mut out = Vec::new();
+    let v = paper_variants();
+    if let Some(point) = r4(&v[0]) {
+        for w in &v[1..] {
+            let (Some(r), Equation::I02(name)) = (r4(w), w.equation) else {
+                continue;
+            };
+            out.push(Row::new(
+                "ablation",
+                w.spec(),
+                format!(
+                    "Fig. 2: the {name} V2 keeps more of the interface at 4 t_sc than the point \
+                     form at the same kernel, width sqrt2 h and eta = {PAPER_ETA}"
+                ),
+                format!("ratio at 4 t_sc, {name} - point (nx={nx})"),
+                r - point,
+                Cmp::Above(0.0),
+            ));
+        }
+    }
+    let range = |d: Vec<f64>| {
+        d.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            })
+    };
+    let mut effects: Vec<(String, Vec<f64>)> = Vec::new();
+    for i in ["linear", "cubic"] {
+        let d = [1.0, sqrt2]
+            .iter()
+            .flat_map(|&s| ETAS.map(|e| (s, e)))
+            .filter_map(|(s, e)| Some(r4(&i02(i, s, e))? - r4(&i02("point", s, e))?))
+            .collect();
+        effects.push((format!("V2 interpolant {i} - point"), d));
+    }
+    let d = INTERPOLANTS
+        .iter()
+        .flat_map(|&i| ETAS.map(|e| (i, e)))
+        .filter_map(|(i, e)| Some(r4(&i02(i, sqrt2, e))? - r4(&i02(i, 1.0, e))?))
+        .collect();
+    effects.push(("force-kernel width sqrt2 h - h".into(), d));
+    for k in &KERNELS[1..] {
+        let sph = |kernel, eta| Variant {
+            equation: Equation::Eq10,
+            kernel,
+            sigma: 1.0,
+            eta,
+        };
+        let d = ETAS
+            .iter()
+            .filter_map(|&e| Some(r4(&sph(k, e))? - r4(&sph("m4", e))?))
+            .collect();
+        effects.push((format!("kernel (Eq. 10 SPH) {k} - m4"), d));
+    }
+    for (name, d) in effects.into_iter().filter(|(_, d)| !d.is_empty()) {
+        let n = d.len();
+        let (lo, hi) = range(d);
+        for (value, end) in [(lo, "min"), (hi, "max")] {
+            out.push(Row::new(
+                "ablation",
+                name.clone(),
+                format!(
+                    "Fig. 2: ratio at 4 t_sc, difference with other factors equal ({n} settings)"
+                ),
+                format!("{end} over the other factors (nx={nx})"),
+                value,
+                Cmp::Info,
+            ));
+        }
+    }
+    out
+}
+
+/// Writes `ablation_fig2.csv` (each variant's ratio at 2.7 and 4 t_sc) and `ablation_fig2.png`.
+fn write_damping_csv(entries: &[DampingEntry], nx: usize, dir: &Path) -> Result<()> {
+    let mut csv = String::from("equation,kernel,sigma,eta,spec,ratio_2_7,ratio_4,steps\n");
+    for e in entries {
+        let v = &e.variant;
+        csv.push_str(&format!(
+            "{},{},{:.9e},{:.9e},{}\n",
+            v.csv_fields(),
+            v.spec(),
+            e.run.ratio_at(2.7),
+            e.run.ratio_at(4.0),
+            e.run.steps
+        ));
+    }
+    let path = dir.join("ablation_fig2.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    crate::plot::render(&damping_figure(entries, nx), &dir.join("ablation_fig2.png"))
+}
+
 /// η of the paper's I02 scheme (the library's default for the GSPH families).
 pub const PAPER_ETA: f64 = 1.5;
 
@@ -432,55 +605,74 @@ const PLOTTED: [(&str, Equation, &str, f64); 8] = [
     ),
 ];
 
+/// One chart of the figures: `value` of each [`PLOTTED`] series against η (dashed: width h,
+/// solid: √2 h). With the legend, the y range leaves a band above the data for it.
+fn chart(
+    title: String,
+    y_label: &str,
+    value: impl Fn(&Variant) -> Option<f64>,
+    legend: bool,
+    y_range: Option<(f64, f64)>,
+) -> Cell {
+    let series: Vec<Series> = PLOTTED
+        .iter()
+        .enumerate()
+        .map(|(k, &(label, equation, kernel, sigma))| Series {
+            label: label.into(),
+            points: ETAS
+                .iter()
+                .filter_map(|&eta| {
+                    let v = Variant {
+                        equation,
+                        kernel,
+                        sigma,
+                        eta,
+                    };
+                    value(&v).map(|p| (eta, p))
+                })
+                .collect(),
+            style: if sigma == 1.0 && k >= 2 {
+                Style::Dashed
+            } else {
+                Style::LineMarkers
+            },
+            colour: k,
+        })
+        .collect();
+    let values = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+    let (lo, hi) = values.fold((0.0f64, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let top = if legend {
+        hi + 1.6 * (hi - lo)
+    } else {
+        hi + 0.05 * (hi - lo)
+    };
+    Cell::Chart(Panel {
+        title,
+        x_label: "eta".into(),
+        y_label: y_label.into(),
+        log_x: false,
+        log_y: false,
+        x_range: Some((1.1, 2.1)),
+        y_range: y_range.or(Some((lo - 0.05 * (hi - lo), top))),
+        series,
+        legend,
+    })
+}
+
 /// `ablation_fig1.png`: the peak force against η per case, one line per momentum equation,
-/// V² and width (dashed: width h, solid: √2 h).
+/// V² and width.
 fn figure(entries: &[Entry], cases: &[Case]) -> Figure {
     let cells = cases
         .iter()
         .enumerate()
         .map(|(panel, &case)| {
-            let series: Vec<Series> = PLOTTED
-                .iter()
-                .enumerate()
-                .map(|(k, &(label, equation, kernel, sigma))| Series {
-                    label: label.into(),
-                    points: ETAS
-                        .iter()
-                        .filter_map(|&eta| {
-                            let v = Variant {
-                                equation,
-                                kernel,
-                                sigma,
-                                eta,
-                            };
-                            peak_of(entries, case, &v).map(|p| (eta, p))
-                        })
-                        .collect(),
-                    style: if sigma == 1.0 && k >= 2 {
-                        Style::Dashed
-                    } else {
-                        Style::LineMarkers
-                    },
-                    colour: k,
-                })
-                .collect();
-            let top = series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.1))
-                .fold(0.0, f64::max);
-            // The legend (first panel only) sits in a band above the data.
-            let legend = panel == 0;
-            Cell::Chart(Panel {
-                title: format!("{}-D, 1:{} (a = {})", case.dim, case.ratio, case.a),
-                x_label: "eta".into(),
-                y_label: "peak |a_n| rho_l Delta_l / P".into(),
-                log_x: false,
-                log_y: false,
-                x_range: Some((1.1, 2.1)),
-                y_range: Some((0.0, if legend { 2.6 } else { 1.05 } * top)),
-                series,
-                legend,
-            })
+            chart(
+                format!("{}-D, 1:{} (a = {})", case.dim, case.ratio, case.a),
+                "peak |a_n| rho_l Delta_l / P",
+                |v| peak_of(entries, case, v),
+                panel == 0,
+                None,
+            )
         })
         .collect();
     Figure {
@@ -488,6 +680,33 @@ fn figure(entries: &[Entry], cases: &[Case]) -> Figure {
                 force-kernel width"
             .into(),
         rows: 2,
+        cols: 2,
+        cell_px: (900, 620),
+        cells,
+    }
+}
+
+/// `ablation_fig2.png`: the Fig. 2 amplitude ratio at 2.7 and 4 t_sc against η.
+fn damping_figure(entries: &[DampingEntry], nx: usize) -> Figure {
+    let cells = [2.7, 4.0]
+        .iter()
+        .enumerate()
+        .map(|(panel, &t)| {
+            // Values beyond the range (a growing interface) run along the top edge.
+            let legend = panel == 0;
+            chart(
+                format!("Fig. 2 damping test (nx = {nx}): ratio at {t} t_sc"),
+                "interface amplitude / initial",
+                |v| run_of(entries, v).map(|r| r.ratio_at(t)),
+                legend,
+                Some((-0.6, if legend { 2.2 } else { 1.2 })),
+            )
+        })
+        .collect();
+    Figure {
+        title: "Fig. 2 ablation: interface kept by momentum equation, V2 and force-kernel width"
+            .into(),
+        rows: 1,
         cols: 2,
         cell_px: (900, 620),
         cells,
@@ -504,11 +723,8 @@ pub fn write_outputs(entries: &[Entry], cases: &[Case], dir: &Path) -> Result<()
     for e in entries {
         let v = &e.variant;
         csv.push_str(&format!(
-            "{},{},{:.6},{},{},{},{},{},{:.9e},{:.9e},{:.3e}\n",
-            v.equation.name(),
-            v.kernel,
-            v.sigma,
-            v.eta,
+            "{},{},{},{},{},{:.9e},{:.9e},{:.3e}\n",
+            v.csv_fields(),
             e.case.dim,
             e.case.ratio,
             e.case.a,
@@ -536,12 +752,17 @@ pub fn write_outputs(entries: &[Entry], cases: &[Case], dir: &Path) -> Result<()
     crate::plot::render(&figure(entries, cases), &dir.join("ablation_fig1.png"))
 }
 
-/// Runs the ablation, writes its outputs to `out` (if given) and returns its rows.
-pub fn check(out: Option<&Path>) -> Result<Vec<Row>> {
+/// Runs the ablation (Fig. 2 part at `nx` upper columns), writes its outputs to `out` (if
+/// given) and returns its rows.
+pub fn check(nx: usize, out: Option<&Path>) -> Result<Vec<Row>> {
     let cases = cases();
     let entries = measure(&cases, &variants())?;
+    let damping = measure_damping(nx, &damping_variants())?;
     if let Some(dir) = out {
         write_outputs(&entries, &cases, dir)?;
+        write_damping_csv(&damping, nx, dir)?;
     }
-    Ok(rows(&entries, &cases))
+    let mut rows = rows(&entries, &cases);
+    rows.extend(damping_rows(&damping, nx));
+    Ok(rows)
 }

@@ -104,9 +104,9 @@ pub static CHECKS: [Check; 9] = [
     },
     Check {
         name: "ablation",
-        about: "the fig1 force for momentum equation x kernel x force-kernel width x eta:\n\
-                which factor moves the spurious force (like against like)",
-        run: |_, out| ablation::check(out),
+        about: "the fig1 force and the fig2 damping for momentum equation x kernel x\n\
+                force-kernel width x eta: which factor moves the result (like against like)",
+        run: |s, out| ablation::check(s.nx, out),
     },
 ];
 

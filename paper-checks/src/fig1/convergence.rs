@@ -113,22 +113,7 @@ pub fn max_force(spec: &SchemeSpec, n: usize) -> Result<f64> {
         ..RunConfig::default()
     };
     let mut sim = spec.simulation(scene(n, spec.eta(1))?, config)?;
-    for _ in 0..6 {
-        sim.evaluate()?;
-        let dev = sim
-            .particles()
-            .p
-            .iter()
-            .map(|p| (p / P0 - 1.0).abs())
-            .fold(0.0, f64::max);
-        if dev < 1e-13 {
-            break;
-        }
-        for i in 0..n {
-            let rho = sim.particles().rho[i];
-            sim.particles_mut().u[i] = eos.energy(rho, P0);
-        }
-    }
+    super::scene::uniform_pressure(sim.as_mut(), &eos)?;
     let a = sim
         .derivatives()
         .a

@@ -4,7 +4,7 @@
 use gsph::nalgebra::SVector;
 use gsph::scene::DensityStep;
 use gsph::select::SchemeSpec;
-use gsph::{IdealGas, RunConfig};
+use gsph::{DynSimulation, IdealGas, RunConfig};
 
 use super::analysis::{Profile, analyse};
 use super::{Case, Config, GAMMA, P0, SCHEMES};
@@ -56,20 +56,13 @@ pub(super) struct Raw<const D: usize> {
     pub(super) p_dev: f64,
 }
 
-/// One force evaluation of `spec` on the scene of `case`, with u_i iterated until every
-/// P_i = P0.
-fn evaluate<const D: usize>(spec: &SchemeSpec, case: &Case) -> Result<Raw<D>> {
-    let eta = spec.eta(D);
-    let eos = IdealGas::new(GAMMA)?;
-    let scene = step(case).scene::<f64, D>(eta)?;
-    let n = scene.particles.len();
-    let config = RunConfig {
-        sort_every: 0,
-        ..RunConfig::default()
-    };
-    let mut sim = spec.simulation(scene, config)?;
-    let name = sim.scheme_name();
-    // Densities, then u_i = P0/((γ−1)ρ_i) until every P_i = P0 (h converges at once).
+/// Evaluates `sim` with u_i = P₀/((γ−1)ρ_i) from its own densities, repeated until every
+/// P_i = P₀ to 1e-13 (h converges at once; at most six evaluations); returns max |P_i/P₀ − 1|.
+pub(super) fn uniform_pressure<const D: usize>(
+    sim: &mut dyn DynSimulation<f64, D>,
+    eos: &IdealGas<f64>,
+) -> Result<f64> {
+    let n = sim.particles().len();
     let mut p_dev = f64::INFINITY;
     for _ in 0..6 {
         sim.evaluate()?;
@@ -87,6 +80,22 @@ fn evaluate<const D: usize>(spec: &SchemeSpec, case: &Case) -> Result<Raw<D>> {
             sim.particles_mut().u[i] = eos.energy(rho, P0);
         }
     }
+    Ok(p_dev)
+}
+
+/// One force evaluation of `spec` on the scene of `case`, with u_i iterated until every
+/// P_i = P0.
+fn evaluate<const D: usize>(spec: &SchemeSpec, case: &Case) -> Result<Raw<D>> {
+    let eta = spec.eta(D);
+    let eos = IdealGas::new(GAMMA)?;
+    let scene = step(case).scene::<f64, D>(eta)?;
+    let config = RunConfig {
+        sort_every: 0,
+        ..RunConfig::default()
+    };
+    let mut sim = spec.simulation(scene, config)?;
+    let name = sim.scheme_name();
+    let p_dev = uniform_pressure(sim.as_mut(), &eos)?;
     let p = sim.particles();
     Ok(Raw {
         name,

@@ -123,16 +123,14 @@ pub(super) fn row_means<T: Real>(p: &Particles<T, 2>, meta: &[Meta]) -> [f64; 2]
 /// The signed interface amplitude of the current state (positions by tag).
 pub(super) fn amplitude<T: Real>(p: &Particles<T, 2>, meta: &[Meta]) -> f64 {
     // Two passes: row means, then the cos κx coefficient of y − ȳ.
-    let mut sum_y = [0.0f64; 2];
+    let mean = row_means(p, meta);
     let mut cnt = [0usize; 2];
     for i in 0..p.len() {
         let md = meta[p.tag[i] as usize];
         if md.row == 0 {
-            sum_y[md.layer as usize] += p.x[i][1].to_f64();
             cnt[md.layer as usize] += 1;
         }
     }
-    let mean = [sum_y[0] / cnt[0] as f64, sum_y[1] / cnt[1] as f64];
     let mut coef = [0.0f64; 2];
     for i in 0..p.len() {
         let md = meta[p.tag[i] as usize];
