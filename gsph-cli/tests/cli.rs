@@ -45,6 +45,16 @@ fn go(p: Params, restart: Option<&Path>) -> Result<gsph_cli::run::Outcome, Error
     run(p, None, restart, &AtomicBool::new(false))
 }
 
+/// The gsph2 Sod run of [`sod`] in `out` to the step limit `steps` (resumed from `out` if
+/// `resume`).
+fn gsph2_sod_to_step(out: &Path, steps: u64, resume: bool) -> gsph_cli::run::Outcome {
+    let p = Params {
+        max_steps: Some(steps),
+        ..sod(out, "gsph2")
+    };
+    go(p, resume.then_some(out)).unwrap()
+}
+
 fn read_checkpoint<T: Real, const D: usize>(
     path: &Path,
     scheme: &str,
@@ -349,14 +359,7 @@ fn shear_run_writes_a_time_series() {
 #[test]
 fn corrupt_truncated_and_foreign_checkpoints_are_refused() {
     let dir = scratch("refused");
-    go(
-        Params {
-            max_steps: Some(3),
-            ..sod(&dir, "gsph2")
-        },
-        None,
-    )
-    .unwrap();
+    gsph2_sod_to_step(&dir, 3, false);
     let path = dir.join(CHECKPOINT);
     let good = std::fs::read(&path).unwrap();
     let scheme = "gsph2/exact/linear/minmod";
@@ -781,23 +784,9 @@ fn arbitrary_tube_runs_in_3d() {
 #[test]
 fn a_killed_checkpoint_write_leaves_the_previous_checkpoint() {
     let straight = scratch("atomic-straight");
-    go(
-        Params {
-            max_steps: Some(6),
-            ..sod(&straight, "gsph2")
-        },
-        None,
-    )
-    .unwrap();
+    gsph2_sod_to_step(&straight, 6, false);
     let dir = scratch("atomic-split");
-    go(
-        Params {
-            max_steps: Some(3),
-            ..sod(&dir, "gsph2")
-        },
-        None,
-    )
-    .unwrap();
+    gsph2_sod_to_step(&dir, 3, false);
     let ckpt = dir.join(CHECKPOINT);
     let good = std::fs::read(&ckpt).unwrap();
     // What a kill between write and rename leaves: the new bytes, cut short, beside the old file.
@@ -805,14 +794,7 @@ fn a_killed_checkpoint_write_leaves_the_previous_checkpoint() {
     tmp.push(".tmp");
     std::fs::write(&tmp, &good[..good.len() / 2]).unwrap();
     assert_eq!(std::fs::read(&ckpt).unwrap(), good);
-    go(
-        Params {
-            max_steps: Some(6),
-            ..sod(&dir, "gsph2")
-        },
-        Some(&dir),
-    )
-    .unwrap();
+    gsph2_sod_to_step(&dir, 6, true);
     let canonical = "gsph2/exact/linear/minmod";
     let a = read_checkpoint::<f64, 1>(&straight.join(CHECKPOINT), canonical).state;
     let b = read_checkpoint::<f64, 1>(&ckpt, canonical).state;

@@ -89,6 +89,38 @@ pub struct Variant {
 }
 
 impl Variant {
+    /// I02 (Gaussian) with interpolant `i`, force-kernel scale σ and η.
+    pub fn i02(i: &'static str, sigma: f64, eta: f64) -> Self {
+        Variant {
+            equation: Equation::I02(i),
+            kernel: "gaussian",
+            sigma,
+            eta,
+        }
+    }
+
+    /// An SPH-form momentum equation with `kernel` at width h.
+    pub fn sph_form(equation: Equation, kernel: &'static str, eta: f64) -> Self {
+        Variant {
+            equation,
+            kernel,
+            sigma: 1.0,
+            eta,
+        }
+    }
+
+    /// The variant as measured: I02's point form at σ = 1 is the CW03 Gaussian entry.
+    fn measured(&self) -> Variant {
+        if self.equation == Equation::I02("point") && self.sigma == 1.0 {
+            Variant {
+                equation: Equation::Cw03,
+                ..self.clone()
+            }
+        } else {
+            self.clone()
+        }
+    }
+
     /// `equation,kernel,sigma,eta` for the CSV files.
     fn csv_fields(&self) -> String {
         format!(
@@ -122,12 +154,7 @@ pub fn variants() -> Vec<Variant> {
     for equation in SPH_FORMS {
         for kernel in KERNELS {
             for eta in ETAS {
-                out.push(Variant {
-                    equation,
-                    kernel,
-                    sigma: 1.0,
-                    eta,
-                });
+                out.push(Variant::sph_form(equation, kernel, eta));
             }
         }
     }
@@ -137,12 +164,7 @@ pub fn variants() -> Vec<Variant> {
                 continue;
             }
             for eta in ETAS {
-                out.push(Variant {
-                    equation: Equation::I02(i),
-                    kernel: "gaussian",
-                    sigma,
-                    eta,
-                });
+                out.push(Variant::i02(i, sigma, eta));
             }
         }
     }
@@ -193,18 +215,10 @@ pub fn measure(cases: &[Case], variants: &[Variant]) -> Result<Vec<Entry>> {
 
 /// The peak of the variant `v` on `case` (None if it was not measured).
 fn peak_of(entries: &[Entry], case: Case, v: &Variant) -> Option<f64> {
-    // I02's point form at σ = 1 is the CW03 Gaussian entry.
-    let v = if v.equation == Equation::I02("point") && v.sigma == 1.0 {
-        &Variant {
-            equation: Equation::Cw03,
-            ..v.clone()
-        }
-    } else {
-        v
-    };
+    let v = v.measured();
     entries
         .iter()
-        .find(|e| e.case == case && &e.variant == v)
+        .find(|e| e.case == case && e.variant == v)
         .map(Entry::peak)
 }
 
@@ -253,18 +267,7 @@ pub fn effects(entries: &[Entry], case: Case) -> Vec<Effect> {
                 ratios,
             });
         };
-    let i02 = |i: &'static str, sigma: f64, eta: f64| Variant {
-        equation: Equation::I02(i),
-        kernel: "gaussian",
-        sigma,
-        eta,
-    };
-    let sph = |equation: Equation, kernel: &'static str, eta: f64| Variant {
-        equation,
-        kernel,
-        sigma: 1.0,
-        eta,
-    };
+    let (i02, sph) = (Variant::i02, Variant::sph_form);
     // V² of I02 against the point form, at the same width and η.
     for i in ["linear", "cubic"] {
         let pairs = [1.0, sqrt2]
@@ -384,15 +387,8 @@ pub fn measure_damping(nx: usize, variants: &[Variant]) -> Result<Vec<DampingEnt
 
 /// The damping run of `v` (the point form at σ = 1 is the CW03 entry).
 fn run_of<'a>(entries: &'a [DampingEntry], v: &Variant) -> Option<&'a DampingRun> {
-    let v = if v.equation == Equation::I02("point") && v.sigma == 1.0 {
-        &Variant {
-            equation: Equation::Cw03,
-            ..v.clone()
-        }
-    } else {
-        v
-    };
-    entries.iter().find(|e| &e.variant == v).map(|e| &e.run)
+    let v = v.measured();
+    entries.iter().find(|e| e.variant == v).map(|e| &e.run)
 }
 
 /// The rows of the Fig. 2 part: asserted, at the paper's configuration the linear and the cubic
@@ -402,12 +398,7 @@ fn run_of<'a>(entries: &'a [DampingEntry], v: &Variant) -> Option<&'a DampingRun
 pub fn damping_rows(entries: &[DampingEntry], nx: usize) -> Vec<Row> {
     let sqrt2 = std::f64::consts::SQRT_2;
     let r4 = |v: &Variant| run_of(entries, v).map(|r| r.ratio_at(4.0));
-    let i02 = |i: &'static str, sigma: f64, eta: f64| Variant {
-        equation: Equation::I02(i),
-        kernel: "gaussian",
-        sigma,
-        eta,
-    };
+    let i02 = Variant::i02;
     let mut out = Vec::new();
     let v = paper_variants();
     if let Some(point) = r4(&v[0]) {
@@ -450,12 +441,7 @@ pub fn damping_rows(entries: &[DampingEntry], nx: usize) -> Vec<Row> {
         .collect();
     effects.push(("force-kernel width sqrt2 h - h".into(), d));
     for k in &KERNELS[1..] {
-        let sph = |kernel, eta| Variant {
-            equation: Equation::Eq10,
-            kernel,
-            sigma: 1.0,
-            eta,
-        };
+        let sph = |kernel, eta| Variant::sph_form(Equation::Eq10, kernel, eta);
         let d = ETAS
             .iter()
             .filter_map(|&e| Some(r4(&sph(k, e))? - r4(&sph("m4", e))?))
@@ -508,12 +494,7 @@ pub const PAPER_ETA: f64 = 1.5;
 pub fn paper_variants() -> Vec<Variant> {
     INTERPOLANTS
         .iter()
-        .map(|&i| Variant {
-            equation: Equation::I02(i),
-            kernel: "gaussian",
-            sigma: std::f64::consts::SQRT_2,
-            eta: PAPER_ETA,
-        })
+        .map(|&i| Variant::i02(i, std::f64::consts::SQRT_2, PAPER_ETA))
         .collect()
 }
 
