@@ -369,6 +369,17 @@ pub fn damping_variants() -> Vec<Variant> {
 pub struct DampingEntry {
     pub variant: Variant,
     pub run: DampingRun,
+    /// CPU seconds of the run, all threads (set-up included; `None` where the platform does
+    /// not report CPU time).
+    pub cpu_s: Option<f64>,
+}
+
+impl DampingEntry {
+    /// The cost: CPU µs per particle-step (wall-clock µs where no CPU time is reported).
+    pub fn us_per_particle_step(&self) -> f64 {
+        let s = self.cpu_s.unwrap_or(self.run.wall_s);
+        1e6 * s / (self.run.n as f64 * self.run.steps.max(1) as f64)
+    }
 }
 
 /// Runs the damping test (to 4 t_sc at `nx` upper columns) for `variants`.
@@ -377,9 +388,15 @@ pub fn measure_damping(nx: usize, variants: &[Variant]) -> Result<Vec<DampingEnt
         .iter()
         .map(|v| {
             let spec = crate::variants::parse(&v.spec())?;
+            let before = gsph::timing::process_cpu_time();
+            let run = crate::fig2::run_damping(&spec, nx, 4.0)?;
+            let cpu_s = before
+                .zip(gsph::timing::process_cpu_time())
+                .map(|(a, b)| (b - a).as_secs_f64());
             Ok(DampingEntry {
                 variant: v.clone(),
-                run: crate::fig2::run_damping(&spec, nx, 4.0)?,
+                run,
+                cpu_s,
             })
         })
         .collect()
@@ -469,16 +486,23 @@ pub fn damping_rows(entries: &[DampingEntry], nx: usize) -> Vec<Row> {
 
 /// Writes `ablation_fig2.csv` (each variant's ratio at 2.7 and 4 t_sc) and `ablation_fig2.png`.
 fn write_damping_csv(entries: &[DampingEntry], nx: usize, dir: &Path) -> Result<()> {
-    let mut csv = String::from("equation,kernel,sigma,eta,spec,ratio_2_7,ratio_4,steps\n");
+    let mut csv = String::from(
+        "equation,kernel,sigma,eta,spec,ratio_2_7,ratio_4,n,steps,wall_s,cpu_s,\
+         us_per_particle_step\n",
+    );
     for e in entries {
         let v = &e.variant;
         csv.push_str(&format!(
-            "{},{},{:.9e},{:.9e},{}\n",
+            "{},{},{:.9e},{:.9e},{},{},{:.3},{},{:.3}\n",
             v.csv_fields(),
             v.spec(),
             e.run.ratio_at(2.7),
             e.run.ratio_at(4.0),
-            e.run.steps
+            e.run.n,
+            e.run.steps,
+            e.run.wall_s,
+            e.cpu_s.map_or(String::new(), |c| format!("{c:.3}")),
+            e.us_per_particle_step()
         ));
     }
     let path = dir.join("ablation_fig2.csv");

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{ablation, fig1, fig2, fig3, fig5, fig6, fig7, stability};
+use crate::{ablation, fig1, fig2, fig3, fig5, fig6, fig7, khi_ablation, stability};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,58 +55,84 @@ pub struct Check {
     /// Help text, one or more lines.
     pub about: &'static str,
     pub run: fn(&Settings, Option<&Path>) -> Result<Vec<Row>>,
+    /// Part of the default run (all checks); `false`: only with `--check <name>`.
+    pub default: bool,
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 9] = [
+pub static CHECKS: [Check; 10] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
                 1:2 and 1:10; standard SPH, CW03, I02 GSPH linear/cubic)",
         run: |_, out| fig1::check(&fig1::Config::default(), out),
+        default: true,
     },
     Check {
         name: "fig2",
         about: "perturbation damping test of section 3.2 to 4 t_sc",
         run: |s, out| fig2::check(s.nx, out),
+        default: true,
     },
     Check {
         name: "fig3",
         about: "KHI between layers 1:2 to 2 tau_KH (growth rate against linear theory,\n\
                 roll-up; I02 GSPH, standard SPH, first-order GSPH, CW03)",
         run: |s, out| fig3::check(s.khi_columns, out),
+        default: true,
     },
     Check {
         name: "fig4",
         about: "pressure noise at the interface of the fig3 runs (I02 GSPH against SPH)",
         run: |s, out| fig3::check_pressure(s.khi_columns, out),
+        default: true,
     },
     Check {
         name: "fig5",
         about: "KHI between layers 1:10 to 1.25 tau_KH (I02 GSPH, standard SPH)",
         run: |s, out| fig5::check(s.khi_columns, out),
+        default: true,
     },
     Check {
         name: "fig6",
         about: "the fig3 KHI on a lattice rotated by 45 degrees (I02 GSPH)",
         run: |s, out| fig6::check(s.khi_columns, out),
+        default: true,
     },
     Check {
         name: "fig7",
         about: "blob test to 8 tau_cc: cloud fraction of I02 GSPH against standard SPH",
         run: |s, out| fig7::check(s.glass_n, out),
+        default: true,
     },
     Check {
         name: "stability",
         about: "linear spectrum of a lattice at rest (faer; pairing chart kernel x eta),\n\
                 Toro's tests 1-5 for every scheme and solver, limiter oscillations at Sod",
         run: |_, out| stability::check(&stability::Config::standard()?, out),
+        default: true,
     },
     Check {
         name: "ablation",
         about: "the fig1 force and the fig2 damping for momentum equation x kernel x\n\
                 force-kernel width x eta: which factor moves the result (like against like)",
         run: |s, out| ablation::check(s.nx, out),
+        default: true,
+    },
+    Check {
+        name: "khi-ablation",
+        about: "growth rate of the fig3 KHI mode for I02 GSPH with one ingredient changed\n\
+                at a time, and SPH, at 32/48/64 columns (or --columns / --quick alone),\n\
+                against CPU time (not in the default run: about 25 min)",
+        run: |s, out| {
+            let columns = if s.khi_columns == fig3::COLUMNS {
+                khi_ablation::COLUMNS.to_vec()
+            } else {
+                vec![s.khi_columns]
+            };
+            khi_ablation::check(&columns, out)
+        },
+        default: false,
     },
 ];
 

@@ -14,6 +14,7 @@ pub mod fig6;
 pub mod fig7;
 pub mod kh_theory;
 pub mod khi;
+pub mod khi_ablation;
 pub mod khi_metrics;
 pub mod memo;
 pub mod plot;

@@ -36,7 +36,7 @@ instabilities with Godunov SPH', with gsph.
 Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
                     [--glass-n <n>] [--quick | --full] [--study] [--json]
 
-  --check <name>     run one check (default: all): {names}
+  --check <name>     run one check (default: all but khi-ablation): {names}
 {checks}  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
                      (default paper-checks/out)
   --nx <n>           Fig. 2 resolution: upper-layer columns (default {nx}, N = 2520;
@@ -91,7 +91,7 @@ struct Opts {
 
 fn parse() -> Result<Option<Opts>> {
     let mut o = Opts {
-        checks: CHECKS.iter().collect(),
+        checks: CHECKS.iter().filter(|c| c.default).collect(),
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/out")),
         settings: Settings::default(),
         json: false,

@@ -35,7 +35,7 @@ const TICK_SCALE: f64 = 0.85;
 
 /// Colour-blind-safe palette (Okabe & Ito 2008), reordered so that the first entries contrast
 /// well on white; yellow is last. `Series::colour` and scatter categories index it modulo its length.
-pub const PALETTE: [(u8, u8, u8); 8] = [
+pub const PALETTE: [(u8, u8, u8); 13] = [
     (0, 114, 178),   // blue
     (213, 94, 0),    // vermillion
     (0, 158, 115),   // bluish green
@@ -44,6 +44,11 @@ pub const PALETTE: [(u8, u8, u8); 8] = [
     (86, 180, 233),  // sky blue
     (0, 0, 0),       // black
     (240, 228, 66),  // yellow
+    (140, 86, 75),   // brown
+    (148, 103, 189), // violet
+    (188, 189, 34),  // olive
+    (23, 190, 207),  // cyan
+    (127, 127, 127), // grey
 ];
 
 /// Palette colour `i` (modulo the palette length).

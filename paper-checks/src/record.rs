@@ -5,6 +5,7 @@ use std::io::IsTerminal;
 use std::time::Instant;
 
 use gsph::select::SchemeSpec;
+use gsph::timing::process_cpu_time;
 use gsph::{DynSimulation, Particles, RunConfig, Scene};
 
 use crate::error::Result;
@@ -52,6 +53,9 @@ pub struct Record {
     pub n: usize,
     pub steps: u64,
     pub wall_s: f64,
+    /// CPU time of the run, all threads together ([`gsph::timing::process_cpu_time`]; `None`
+    /// where the platform does not report it).
+    pub cpu_s: Option<f64>,
     /// Times (in the unit) and metric values, one sample per step from t = 0.
     pub t: Vec<f64>,
     pub metric: Vec<f64>,
@@ -99,6 +103,7 @@ pub fn record(
         n,
         steps: 0,
         wall_s: 0.0,
+        cpu_s: None,
         t: vec![0.0],
         metric: vec![metric(sim.particles())],
         frames: Vec::new(),
@@ -108,6 +113,7 @@ pub fn record(
     }
     let progress = std::io::stderr().is_terminal();
     let start = Instant::now();
+    let cpu_start = process_cpu_time();
     for stop in stops(snaps, t_end) {
         let (t, values) = (&mut out.t, &mut out.metric);
         sim.run_until(stop * unit.value, &mut |s: &dyn DynSimulation<f64, 2>| {
@@ -139,6 +145,9 @@ pub fn record(
         eprint!("\r{:110}\r", "");
     }
     out.wall_s = start.elapsed().as_secs_f64();
+    out.cpu_s = cpu_start
+        .zip(process_cpu_time())
+        .map(|(a, b)| (b - a).as_secs_f64());
     out.steps = sim.step();
     Ok(out)
 }

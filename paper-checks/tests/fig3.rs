@@ -3,7 +3,7 @@
 //!
 //! At 64 columns I02 GSPH grows the seeded mode (fitted rate 0.1 of linear theory; at 48
 //! columns it does not grow, see the resolution study `cargo run --release -p paper-checks --
-//! --study`) and standard SPH damps it. The main job's rows at 96 columns to 2 τ_KH (growth,
+//! --study`) and standard SPH damps it. The main job's rows at 64 columns to 2 τ_KH (growth,
 //! roll-up, pressure noise at 1 and 2 τ_KH): `cargo test --release -p paper-checks --test fig3
 //! -- --ignored` or `cargo run --release -p paper-checks -- --check fig3`.
 

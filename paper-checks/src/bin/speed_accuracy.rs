@@ -2,7 +2,9 @@
 //! interpolant × order × precision × resolution on (a) the 1-D Sod tube (L1 error of the density
 //! at t = 0.2 against the exact solution) and (b) the Fig. 2 damping test of CIN10
 //! ([`paper_checks::fig2::run_damping`]; error |1 − A(4 t_sc)/A(0)|, the interface amplitude
-//! lost by 4 sound-crossing times), with the Pareto front of all runs of each test.
+//! lost by 4 sound-crossing times) and (c) the KHI between layers 1:2 of CIN10 §4.1 (error
+//! |1 − σ/σ_theory| of the seeded mode's growth rate fitted over 0.1-1 τ_KH,
+//! [`paper_checks::khi::analysis::growth`]), with the Pareto front of all runs of each test.
 //!
 //! `cargo run --release -p paper-checks --bin speed-accuracy [-- --out DIR --quick]`
 //!
@@ -21,17 +23,23 @@
 //! matrix runs all 21 scheme variants in f32 and f64 on the Sod tube at N ≈ 100 … 1600
 //! (`--max-n` raises the top resolution; each doubling of N costs 4×) and the 10 quick
 //! variants on the damping test at nx = 16 … 64 (`--max-nx`, up to 128): about 45 minutes on
-//! one free core. `--no-damping` skips (b).
+//! one free core. The KHI runs the four families at 32 upper-layer columns (`--quick`, about a
+//! minute) or the 12 variants of the KHI ablation ([`paper_checks::khi_ablation::VARIANTS`]) at
+//! 32 and 48 columns (`--max-columns` adds 64, 96, 128; about 15 minutes on one core at 48).
+//! `--no-damping` skips (b), `--no-khi` skips (c).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use gsph::scene::khi::Khi;
 use gsph::scene::{ShockTube, l1_errors};
 use gsph::select::{Family, Precision, SchemeSpec, SolverKind};
 use gsph::timing::task_times;
 use gsph::{Real, RunConfig};
 use paper_checks::fig2;
+use paper_checks::khi::Request;
+use paper_checks::khi::analysis::{FIT_END, growth, theory_rate};
 use paper_checks::plot::{Cell, Figure, Panel, Series, Style, pareto_front, render};
 use paper_checks::{Error, Result};
 
@@ -39,17 +47,22 @@ const HELP: &str = "\
 speed-accuracy: error against wall time for scheme x solver x interpolant x order x
 precision x resolution, with the Pareto fronts: L1(rho) of the Sod tube at t = 0.2
 
-(a), and the Fig. 2 damping test, |1 - A(4 t_sc)/A(0)| against wall time (b)
+(a), the Fig. 2 damping test, |1 - A(4 t_sc)/A(0)| against wall time (b), and the KHI 1:2
+of CIN10 4.1, |1 - rate/theory| of the seeded mode's growth rate (c)
 
 Options:
   --out <dir>      output directory (default out/speed-accuracy)
-  --quick          Sod: 10 variants at N = 100..800; damping: 4 families at nx = 16..32
-                   (about 2 minutes); default: the full matrix (about 45 minutes)
+  --quick          Sod: 10 variants at N = 100..800; damping: 4 families at nx = 16..32;
+                   KHI: 4 families at 32 columns (about 3 minutes); default: the full
+                   matrix (about an hour)
   --max-n <n>      largest N of the Sod ladder 100, 200, 400, ... (default 800 with --quick,
                    1600 otherwise)
   --max-nx <nx>    largest nx of the damping ladder 16, 24, 32, 48, 64, 96, 128 (default 32
                    with --quick, 64 otherwise)
+  --max-columns <c> largest upper-layer columns of the KHI ladder 32, 48, 64, 96, 128
+                   (default 32 with --quick: 4 families; 48 otherwise: 12 variants)
   --no-damping     skip the damping test
+  --no-khi         skip the KHI
   --cpu-time       plot CPU time (Linux schedstat) instead of wall time: robust on a shared
                    machine; both are in the CSV
   --threads <k>    rayon threads per run (default 1)
@@ -137,6 +150,8 @@ enum Test {
     Sod,
     /// Fig. 2 damping test (2-D), error |1 − A(4 t_sc)/A(0)|.
     Damping,
+    /// KHI 1:2 of CIN10 §4.1 (2-D), error |1 − σ/σ_theory| of the seeded mode's growth rate.
+    Khi,
 }
 
 impl Test {
@@ -144,6 +159,7 @@ impl Test {
         match self {
             Test::Sod => "sod",
             Test::Damping => "damping",
+            Test::Khi => "khi",
         }
     }
 }
@@ -161,6 +177,8 @@ struct Outcome {
     /// A(4 t_sc)/A(0) and the sampled ratio over time (damping).
     ratio: Option<(f64, Vec<(f64, f64)>)>,
     neighbours: Option<(f64, f64)>,
+    /// Fitted growth rate over the theory's (KHI).
+    khi_rate: Option<f64>,
 }
 
 /// End of the damping test, in sound-crossing times.
@@ -197,6 +215,49 @@ fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result
                 l1: None,
                 ratio: Some((ratio, series)),
                 neighbours: None,
+                khi_rate: None,
+            })
+        })
+    }));
+    match r {
+        Ok(r) => r,
+        Err(e) => Err(panic_message(e)),
+    }
+}
+
+/// The KHI 1:2 scene at `columns` upper-layer columns with `variant` (f64) to 1 τ_KH, the end
+/// of the growth fit ([`paper_checks::khi::analysis::growth`]).
+fn run_khi(variant: &Variant, columns: usize, pool: &rayon::ThreadPool) -> Result<Outcome> {
+    if variant.precision != Precision::F64 {
+        return Err(Error::Usage("the KHI runs are f64 only".into()));
+    }
+    let spec = variant.spec;
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        pool.install(|| {
+            let setup = Khi::cin10_1to2();
+            let before = task_times();
+            let run = paper_checks::khi::run(&Request {
+                setup,
+                spec,
+                columns,
+                t_end: FIT_END,
+                snaps: Vec::new(),
+            })?;
+            let cpu = match (before, task_times()) {
+                (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+                _ => None,
+            };
+            let ratio = growth(&run).rate() / theory_rate(&setup);
+            Ok(Outcome {
+                n: run.n,
+                steps: run.steps,
+                wall: run.wall_s,
+                cpu,
+                error: (1.0 - ratio).abs(),
+                l1: None,
+                ratio: None,
+                neighbours: None,
+                khi_rate: Some(ratio),
             })
         })
     }));
@@ -239,6 +300,7 @@ fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome> {
         l1: Some([l1.rho, l1.u, l1.p]),
         ratio: None,
         neighbours: Some(sim.neighbour_counts()),
+        khi_rate: None,
     })
 }
 
@@ -298,7 +360,8 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     let mut s = String::from(
         "test,variant,family,solver,interp,order,precision,n_requested,n,steps,wall_s,cpu_s,\
          runqueue_wait_s,particle_steps_per_s,us_per_particle_step,error,l1_rho,l1_u,l1_p,\
-         damping_ratio_4tsc,neighbours_density,neighbours_force,pareto,failure\n",
+         damping_ratio_4tsc,khi_rate_over_theory,neighbours_density,neighbours_force,pareto,\
+         failure\n",
     );
     for r in rows {
         let sp = r.variant.spec;
@@ -329,7 +392,7 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 let f2 = |v: f64| format!("{v:.2}");
                 let _ = writeln!(
                     s,
-                    "{},{},{:.6},{cpu},{wait},{:.1},{:.4},{:e},{},{},{},{},{},{},{},",
+                    "{},{},{:.6},{cpu},{wait},{:.1},{:.4},{:e},{},{},{},{},{},{},{},{},",
                     o.n,
                     o.steps,
                     o.wall,
@@ -340,13 +403,14 @@ fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                     opt(o.l1.map(|l| l[1]), e),
                     opt(o.l1.map(|l| l[2]), e),
                     opt(o.ratio.as_ref().map(|r| r.0), |v| format!("{v:.6}")),
+                    opt(o.khi_rate, |v| format!("{v:.6}")),
                     opt(o.neighbours.map(|n| n.0), f2),
                     opt(o.neighbours.map(|n| n.1), f2),
                     u8::from(r.pareto)
                 );
             }
             Err(e) => {
-                let _ = writeln!(s, ",,,,,,,,,,,,,,,0,{}", csv_escape(&e.to_string()));
+                let _ = writeln!(s, ",,,,,,,,,,,,,,,,0,{}", csv_escape(&e.to_string()));
             }
         }
     }
@@ -454,11 +518,13 @@ fn time_label() -> &'static str {
 }
 const SOD_ERR: &str = "Sod L1(ρ) at t = 0.2";
 const DAMP_ERR: &str = "damping |1 − A(4 t_sc)/A(0)|";
+const KHI_ERR: &str = "KHI 1:2 |1 − rate/theory|";
 
 fn figure(
     rows: &[Row],
     fronts: &[(Test, Vec<(f64, f64)>)],
     damping_vars: &[Variant],
+    khi_vars: &[Variant],
     threads: usize,
 ) -> Figure {
     use Family::*;
@@ -609,9 +675,40 @@ fn figure(
             legend: true,
         }));
     }
+    if rows.iter().any(|r| r.test == Test::Khi) {
+        // A full grid row for the KHI: the cells of the damping row may be missing.
+        while cells.len() < 3 * nrows {
+            cells.push(Cell::Chart(Panel {
+                title: String::new(),
+                x_label: String::new(),
+                y_label: String::new(),
+                log_x: false,
+                log_y: false,
+                x_range: Some((0.0, 1.0)),
+                y_range: Some((0.0, 1.0)),
+                series: Vec::new(),
+                legend: false,
+            }));
+        }
+        nrows += 1;
+        cells.push(chart(
+            "KHI 1:2 (CIN10 4.1, to 1 tau_KH): error vs time",
+            time_label(),
+            KHI_ERR,
+            variant_series(rows, Test::Khi, khi_vars, false),
+            Some(front(Test::Khi)),
+        ));
+        cells.push(chart(
+            "KHI 1:2: error vs N",
+            "N (particles)",
+            KHI_ERR,
+            variant_series(rows, Test::Khi, khi_vars, true),
+            None,
+        ));
+    }
     Figure {
         title: format!(
-            "Speed vs accuracy: 1-D Sod tube and the Fig. 2 damping test ({threads} thread{}, {})",
+            "Speed vs accuracy: 1-D Sod tube, the Fig. 2 damping test and the KHI ({threads} thread{}, {})",
             if threads == 1 { "" } else { "s" },
             if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
                 "CPU time"
@@ -635,6 +732,8 @@ struct Opts {
     max_n: usize,
     max_nx: usize,
     damping: bool,
+    max_columns: usize,
+    khi: bool,
     threads: usize,
 }
 
@@ -644,6 +743,8 @@ fn parse() -> Result<Option<Opts>> {
     let mut max_n = None;
     let mut max_nx = None;
     let mut damping = true;
+    let mut max_columns = None;
+    let mut khi = true;
     let mut threads = 1usize;
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -665,10 +766,12 @@ fn parse() -> Result<Option<Opts>> {
             "--help" | "-h" => return Ok(None),
             "--quick" => quick = true,
             "--no-damping" => damping = false,
+            "--no-khi" => khi = false,
             "--cpu-time" => USE_CPU_TIME.store(true, std::sync::atomic::Ordering::Relaxed),
             "--out" => out = PathBuf::from(value("--out")?),
             "--max-n" => max_n = Some(number("--max-n", 100)?),
             "--max-nx" => max_nx = Some(number("--max-nx", 16)?),
+            "--max-columns" => max_columns = Some(number("--max-columns", 32)?),
             "--threads" => threads = number("--threads", 1)?,
             other => {
                 return Err(Error::Usage(format!(
@@ -683,6 +786,8 @@ fn parse() -> Result<Option<Opts>> {
         max_n: max_n.unwrap_or(if quick { 800 } else { 1600 }),
         max_nx: max_nx.unwrap_or(if quick { 32 } else { 64 }),
         damping,
+        max_columns: max_columns.unwrap_or(if quick { 32 } else { 48 }),
+        khi,
         threads,
     }))
 }
@@ -728,6 +833,23 @@ fn real_main() -> Result<()> {
     } else {
         variants(true)
     };
+    let khi_ladder: Vec<usize> = if opts.khi {
+        [32, 48, 64, 96, 128]
+            .into_iter()
+            .filter(|&c| c <= opts.max_columns)
+            .collect()
+    } else {
+        vec![]
+    };
+    // The KHI: the four families (quick), or the variants of the KHI ablation (full).
+    let khi_vars: Vec<Variant> = if opts.quick {
+        damping_vars[..4].to_vec()
+    } else {
+        paper_checks::khi_ablation::VARIANTS
+            .iter()
+            .map(|(spec, _)| v(spec, Precision::F64))
+            .collect()
+    };
     let mut plan: Vec<(Test, Variant, usize)> = Vec::new();
     // Resolution-major order: a partial run still covers every variant.
     for &n in &sod_ladder {
@@ -736,13 +858,18 @@ fn real_main() -> Result<()> {
     for &nx in &damping_ladder {
         plan.extend(damping_vars.iter().map(|v| (Test::Damping, *v, nx)));
     }
+    for &c in &khi_ladder {
+        plan.extend(khi_vars.iter().map(|v| (Test::Khi, *v, c)));
+    }
     let total = plan.len();
     eprintln!(
-        "speed-accuracy: Sod {} variants x N {:?}, damping {} variants x nx {:?}: {total} runs on {} thread(s)",
+        "speed-accuracy: Sod {} variants x N {:?}, damping {} variants x nx {:?}, KHI {} variants x columns {:?}: {total} runs on {} thread(s)",
         vars.len(),
         sod_ladder,
         damping_vars.len(),
         damping_ladder,
+        khi_vars.len(),
+        khi_ladder,
         opts.threads
     );
     let started = Instant::now();
@@ -751,6 +878,7 @@ fn real_main() -> Result<()> {
         let result = match test {
             Test::Sod => run_sod(&var, n, &pool),
             Test::Damping => run_damping(&var, n, &pool),
+            Test::Khi => run_khi(&var, n, &pool),
         };
         match &result {
             Ok(o) => eprintln!(
@@ -779,7 +907,7 @@ fn real_main() -> Result<()> {
         });
     }
     let mut fronts = Vec::new();
-    for test in [Test::Sod, Test::Damping] {
+    for test in [Test::Sod, Test::Damping, Test::Khi] {
         let points: Vec<(f64, f64)> = rows
             .iter()
             .filter(|r| r.test == test)
@@ -796,7 +924,10 @@ fn real_main() -> Result<()> {
     let csv = opts.out.join("speed_accuracy.csv");
     write_csv(&csv, &rows).map_err(|e| Error::io(&csv, e))?;
     let png = opts.out.join("speed_accuracy.png");
-    render(&figure(&rows, &fronts, &damping_vars, opts.threads), &png)?;
+    render(
+        &figure(&rows, &fronts, &damping_vars, &khi_vars, opts.threads),
+        &png,
+    )?;
 
     // Summary: the largest resolution of every variant, and the fronts.
     println!(
@@ -806,7 +937,11 @@ fn real_main() -> Result<()> {
         started.elapsed().as_secs_f64(),
         opts.threads
     );
-    for (test, list) in [(Test::Sod, &vars), (Test::Damping, &damping_vars)] {
+    for (test, list) in [
+        (Test::Sod, &vars),
+        (Test::Damping, &damping_vars),
+        (Test::Khi, &khi_vars),
+    ] {
         if !rows.iter().any(|r| r.test == test) {
             continue;
         }

@@ -31,6 +31,8 @@ pub struct KhiRun {
     pub n: usize,
     pub steps: u64,
     pub wall_s: f64,
+    /// CPU time, all threads together (`None` where the platform does not report it).
+    pub cpu_s: Option<f64>,
     /// Times (τ_KH) and mode amplitudes M/v_shear, one sample per step from t = 0.
     pub t: Vec<f64>,
     pub amp: Vec<f64>,
@@ -90,6 +92,7 @@ pub fn run(req: &Request) -> Result<KhiRun> {
         n: r.n,
         steps: r.steps,
         wall_s: r.wall_s,
+        cpu_s: r.cpu_s,
         t: r.t,
         amp: r.metric,
         frames: r.frames,
