@@ -36,26 +36,47 @@ use crate::Real;
 /// otherwise fall back to [`Linear`](super::Linear) (which this reproduces bit for bit). This is
 /// the field [`fallback_to_linear`](Self::fallback_to_linear), on by default ([`Cubic::new`],
 /// `Default`); [`Cubic::pure`] turns it off. For `Δs ≤ √ε h̄`, `A = B = C = 0` and
-/// `D = (V_i + V_j)/2` (see the module docs). Exact for any cubic `1/ρ` profile whose slopes
-/// are passed in (and, with the safeguard, whose end slopes share a sign).
+/// `D = (V_i + V_j)/2` (see the module docs).
+///
+/// **Close pairs.** The Gaussian moments extrapolate the cubic over the kernel (standard
+/// deviation h/2 in s) from an interval of length Δs. With slopes that do not match the
+/// secant g, `A = (V'_i + V'_j − 2g)/Δs²` and `B = (V'_i − V'_j)/(2Δs)` grow without bound as
+/// Δs → 0, and the `h⁶A²` term of `V²` with them (as (h/Δs)⁴): two particles that come close
+/// get an unbounded pair force. The field [`blend_close_pairs`](Self::blend_close_pairs) (on
+/// in [`Cubic::new`], off in [`Cubic::pure`]) scales the cubic's departure from the linear
+/// interpolant by `φ = min(1, (2Δs/h̄)²)`:
+///
+/// ```text
+/// (A, B, C, D) = (φ A_c, φ B_c, g + φ (C_c − g), V̄ + φ (D_c − V̄)),
+/// ```
+///
+/// which keeps `A h̄³` and `B h̄²` bounded by the slope mismatch times h̄ and is continuous in
+/// Δs. Pairs at `Δs ≥ h̄/2` (every lattice neighbour at η ≤ 2) are unchanged. Exact for any
+/// cubic `1/ρ` profile whose slopes are passed in, on pairs at `Δs ≥ h̄/2` (and, with the
+/// sign safeguard, whose end slopes share a sign).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Cubic {
     /// Use the linear interpolant when the slopes disagree in sign (`V'_i V'_j ≤ 0`) or one of
     /// them is round-off (|V'_k| Δs ≤ 10⁻⁶ (V_i + V_j)).
     pub fallback_to_linear: bool,
+    /// Blend toward the linear interpolant for pairs closer than h̄/2 (see **Close pairs**).
+    pub blend_close_pairs: bool,
 }
 
 impl Cubic {
-    /// The cubic with the public-code safeguard (`fallback_to_linear = true`).
+    /// The cubic with both safeguards: the public-code sign rule (`fallback_to_linear`) and the
+    /// close-pair blend (`blend_close_pairs`).
     pub const fn new() -> Self {
         Cubic {
             fallback_to_linear: true,
+            blend_close_pairs: true,
         }
     }
-    /// The cubic without the safeguard.
+    /// The cubic of I02 without safeguards.
     pub const fn pure() -> Self {
         Cubic {
             fallback_to_linear: false,
+            blend_close_pairs: false,
         }
     }
 }
@@ -69,10 +90,11 @@ impl Default for Cubic {
 impl<T: Real> DensityInterpolant<T> for Cubic {
     #[inline]
     fn name(&self) -> &'static str {
-        if self.fallback_to_linear {
-            "cubic"
-        } else {
-            "cubic (pure)"
+        match (self.fallback_to_linear, self.blend_close_pairs) {
+            (true, true) => "cubic",
+            (false, false) => "cubic (pure)",
+            (true, false) => "cubic (sign safeguard only)",
+            (false, true) => "cubic (close-pair blend only)",
         }
     }
 
@@ -119,6 +141,14 @@ impl<T: Real> DensityInterpolant<T> for Cubic {
             mean - T::c(0.125) * diff * line.r
         } else {
             mean
+        };
+        // φ < 1 only below h̄/2; at φ = 1 the coefficients are the cubic's, bit for bit.
+        let t = (line.r + line.r) / h_bar;
+        let (a, b, c, d) = if cubic && self.blend_close_pairs && t < T::one() {
+            let phi = t * t;
+            (phi * a, phi * b, g + phi * (c - g), mean + phi * (d - mean))
+        } else {
+            (a, b, c, d)
         };
 
         let v2_i = cubic_v2(a, b, c, d, h_i);

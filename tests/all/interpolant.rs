@@ -292,6 +292,9 @@ fn cubic_is_exact_for_a_cubic_profile() {
         if !(line.v_i > 0.0 && line.v_j > 0.0 && line.dv_i * line.dv_j > 0.0) {
             return TestResult::discard(); // unphysical, or the safeguard would pick the linear
         }
+        if line.r < 0.5 * 0.5 * (c.h_i + c.h_j) {
+            return TestResult::discard(); // a close pair: the blend toward the linear applies
+        }
         let got = Cubic::new().volumes(&line, c.h_i, c.h_j);
         matches_quadrature(got, |s| c.v(s), c.h_i, c.h_j, EXACT_TOL)
     }
@@ -348,6 +351,52 @@ fn cubic_orthogonal_form_equals_reference_expanded_form() {
         )
     }
     qc().quickcheck(prop as fn(Pair) -> TestResult);
+}
+
+/// Close pairs (`Cubic::blend_close_pairs`): equal volumes V_i = V_j = 1 (secant g = 0), slopes
+/// 0.1 and 0.3 (same sign, so the sign safeguard keeps the cubic), h_i = h_j = 1. The pure
+/// cubic's A = (V'_i + V'_j)/Δs² makes V² grow as Δs⁻⁴; the blended cubic tends, as Δs → 0, to
+/// A = 4 (V'_i + V'_j)/h̄² = 1.6, B = C = 0, D = 1, whose V² is p² + w q² + 6 w³ A² with
+/// w = 1/4, p = 1, q = 3wA = 1.2: 1 + 0.36 + 0.24 = 1.6.
+#[test]
+fn cubic_close_pairs_have_bounded_volumes() {
+    let line = |r: f64| PairLine::<f64> {
+        v_i: 1.0,
+        v_j: 1.0,
+        dv_i: 0.1,
+        dv_j: 0.3,
+        r,
+    };
+    let pure = Cubic::pure().volumes(&line(1e-3), 1.0, 1.0);
+    assert!(
+        pure.v2_i > 1e9,
+        "pure cubic V² {} at Δs = 1e-3 h",
+        pure.v2_i
+    );
+    // Separations at which the slopes still count as significant for the sign safeguard
+    // (|V'| Δs > 2e-6 V); the blend's corrections to the limit are O(Δs), 2e-4 at Δs = 1e-3.
+    for r in [1e-3, 3e-4] {
+        let got = Cubic::new().volumes(&line(r), 1.0, 1.0);
+        assert!(
+            (got.v2_i - 1.6).abs() < 1e-3 && (got.v2_j - 1.6).abs() < 1e-3,
+            "blended V² {got:?} at Δs = {r}, limit 1.6"
+        );
+    }
+    // At and above h̄/2 the blend is off: bit for bit the cubic with the sign safeguard alone.
+    let sign_only = Cubic {
+        fallback_to_linear: true,
+        blend_close_pairs: false,
+    };
+    for r in [0.5, 0.7, 1.3, 2.9] {
+        assert_eq!(
+            Cubic::new().volumes(&line(r), 1.0, 1.0),
+            sign_only.volumes(&line(r), 1.0, 1.0)
+        );
+    }
+    // Continuous at h̄/2.
+    let below = Cubic::new().volumes(&line(0.5 * (1.0 - 1e-9)), 1.0, 1.0);
+    let at = Cubic::new().volumes(&line(0.5), 1.0, 1.0);
+    assert!(rel(below.v2_i, at.v2_i) < 1e-7 && (below.s_star - at.s_star).abs() < 1e-7);
 }
 
 #[test]
@@ -597,7 +646,8 @@ fn point_is_cw03_and_slope_requirements_are_declared() {
     assert_eq!(
         Cubic::default(),
         Cubic {
-            fallback_to_linear: true
+            fallback_to_linear: true,
+            blend_close_pairs: true,
         }
     );
 }
@@ -618,4 +668,25 @@ fn linear_known_value() {
     );
     assert!((v.v2_i - 0.8125).abs() < 1e-15 && (v.v2_j - 0.8125).abs() < 1e-15);
     assert!((v.s_star - 0.375 / 0.8125).abs() < 1e-15);
+}
+
+/// The shear layer at nx = 128 with the cubic interpolant (otherwise the default I02 scheme):
+/// with the sign safeguard alone, two particles came to 0.056 h of each other, their pair's
+/// `h⁶A²` term drove them apart at |v| ≈ 1.4 (three times the shear speed), and the run stopped
+/// at t = 0.906 (step 1149) with a negative specific internal energy. With the close-pair blend
+/// it runs (to t = 2 in `gsph run shear --nx 128 --scheme gsph2/exact/cubic/minmod`). The
+/// smallest lattice that fails (nx = 64 and 96 run to t = 2 without the blend), to t = 1.
+#[test]
+#[ignore = "large: cargo test --release --test all -- --ignored cubic_shear"]
+fn cubic_shear_layer_at_nx_128_runs_past_the_old_failure() {
+    use gsph::RunConfig;
+    use gsph::scene::shear_layer;
+    use gsph::select::SchemeSpec;
+    let spec: SchemeSpec = "gsph2/exact/cubic/minmod".parse().unwrap();
+    let scene = shear_layer::<f64>(128, spec.eta(2)).unwrap();
+    let mut sim = spec.simulation(scene, RunConfig::default()).unwrap();
+    let t_end = 1.0;
+    sim.run_until(t_end, &mut |_| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(sim.time() >= t_end);
 }

@@ -6,7 +6,7 @@
 //! Measured (f64; L1(ρ) at N = 300 / 600 / 1200):
 //! sph (M4, η = 2) 6.27e-3 / 3.15e-3 / 1.55e-3; cw03 (M4, η = 2) 7.93e-3 / 4.79e-3 / 2.85e-3;
 //! gsph1 1.04e-2 / 6.42e-3 / 3.83e-3; gsph2 (linear) 5.06e-3 / 2.61e-3 / 1.32e-3;
-//! gsph2 (cubic) 4.28e-3 / 2.07e-3 / 1.04e-3.
+//! gsph2 (cubic) 4.16e-3 / 2.07e-3 / 1.04e-3.
 //!
 //! The shock and the contact limit L1 to first order, so the error of a scheme without
 //! dissipation at the contact (standard SPH) or with second-order states (gsph2) falls as N⁻¹;
@@ -62,6 +62,7 @@ fn sod_l1_convergence_and_ranking() {
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     for ((name, errs), (_, min_order)) in results.iter().zip(CASES.iter()) {
+        eprintln!("{name}: L1(rho) {errs:?}");
         let orders = [(errs[0] / errs[1]).log2(), (errs[1] / errs[2]).log2()];
         for (k, order) in orders.iter().enumerate() {
             assert!(
