@@ -123,7 +123,7 @@ pub static CHECKS: [Check; 10] = [
         name: "khi-ablation",
         about: "growth rate of the fig3 KHI mode for I02 GSPH with one ingredient changed\n\
                 at a time, and SPH, at 32/48/64 columns (or --columns / --quick alone),\n\
-                against CPU time (not in the default run: about 25 min)",
+                against CPU time (not in the default run: 16 min on 2 cores)",
         run: |s, out| {
             let columns = if s.khi_columns == fig3::COLUMNS {
                 khi_ablation::COLUMNS.to_vec()
