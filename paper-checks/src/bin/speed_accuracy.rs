@@ -509,6 +509,33 @@ fn chart(
     })
 }
 
+/// The two error charts of a test's `vars`: against time (with the Pareto front `front`) and
+/// against N, titled `titles`.
+fn error_charts(
+    rows: &[Row],
+    (test, vars): (Test, &[Variant]),
+    titles: (&str, &str),
+    err: &str,
+    front: &[(f64, f64)],
+) -> [Cell; 2] {
+    [
+        chart(
+            titles.0,
+            time_label(),
+            err,
+            variant_series(rows, test, vars, false),
+            Some(front),
+        ),
+        chart(
+            titles.1,
+            "N (particles)",
+            err,
+            variant_series(rows, test, vars, true),
+            None,
+        ),
+    ]
+}
+
 fn time_label() -> &'static str {
     if USE_CPU_TIME.load(std::sync::atomic::Ordering::Relaxed) {
         "CPU time per run [s]"
@@ -629,19 +656,12 @@ fn figure(
         } else {
             "Fig. 2 damping: error vs wall time"
         };
-        cells.push(chart(
-            title,
-            time_label(),
+        cells.extend(error_charts(
+            rows,
+            (Test::Damping, damping_vars),
+            (title, "Fig. 2 damping: error vs N"),
             DAMP_ERR,
-            variant_series(rows, Test::Damping, damping_vars, false),
-            Some(front(Test::Damping)),
-        ));
-        cells.push(chart(
-            "Fig. 2 damping: error vs N",
-            "N (particles)",
-            DAMP_ERR,
-            variant_series(rows, Test::Damping, damping_vars, true),
-            None,
+            front(Test::Damping),
         ));
         // The amplitude ratio over time at the largest resolution of every variant.
         let mut series = Vec::new();
@@ -691,19 +711,15 @@ fn figure(
             }));
         }
         nrows += 1;
-        cells.push(chart(
-            "KHI 1:2 (CIN10 4.1, to 1 tau_KH): error vs time",
-            time_label(),
+        cells.extend(error_charts(
+            rows,
+            (Test::Khi, khi_vars),
+            (
+                "KHI 1:2 (CIN10 4.1, to 1 tau_KH): error vs time",
+                "KHI 1:2: error vs N",
+            ),
             KHI_ERR,
-            variant_series(rows, Test::Khi, khi_vars, false),
-            Some(front(Test::Khi)),
-        ));
-        cells.push(chart(
-            "KHI 1:2: error vs N",
-            "N (particles)",
-            KHI_ERR,
-            variant_series(rows, Test::Khi, khi_vars, true),
-            None,
+            front(Test::Khi),
         ));
     }
     Figure {
