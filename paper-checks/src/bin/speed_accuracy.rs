@@ -187,42 +187,33 @@ const DAMPING_T_END: f64 = 4.0;
 fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let spec = variant.spec;
     let precision = variant.precision;
-    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        pool.install(|| {
-            let before = task_times();
-            let run = match precision {
-                Precision::F64 => fig2::run_damping(&spec, nx, DAMPING_T_END),
-                Precision::F32 => fig2::run_damping_f32(&spec, nx, DAMPING_T_END),
-            }?;
-            // CPU time of the whole call (setup included; the wall time is the run's own).
-            let cpu = match (before, task_times()) {
-                (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
-                _ => None,
-            };
-            let ratio = run.ratio_at(DAMPING_T_END);
-            let series: Vec<(f64, f64)> = run
-                .times
-                .iter()
-                .copied()
-                .zip(run.ratio.iter().copied())
-                .collect();
-            Ok(Outcome {
-                n: run.n,
-                steps: run.steps,
-                wall: run.wall_s,
-                cpu,
-                error: (1.0 - ratio).abs(),
-                l1: None,
-                ratio: Some((ratio, series)),
-                neighbours: None,
-                khi_rate: None,
-            })
+    guarded(pool, || {
+        let before = task_times();
+        let run = match precision {
+            Precision::F64 => fig2::run_damping(&spec, nx, DAMPING_T_END),
+            Precision::F32 => fig2::run_damping_f32(&spec, nx, DAMPING_T_END),
+        }?;
+        // CPU time of the whole call (setup included; the wall time is the run's own).
+        let cpu = cpu_since(before);
+        let ratio = run.ratio_at(DAMPING_T_END);
+        let series: Vec<(f64, f64)> = run
+            .times
+            .iter()
+            .copied()
+            .zip(run.ratio.iter().copied())
+            .collect();
+        Ok(Outcome {
+            n: run.n,
+            steps: run.steps,
+            wall: run.wall_s,
+            cpu,
+            error: (1.0 - ratio).abs(),
+            l1: None,
+            ratio: Some((ratio, series)),
+            neighbours: None,
+            khi_rate: None,
         })
-    }));
-    match r {
-        Ok(r) => r,
-        Err(e) => Err(panic_message(e)),
-    }
+    })
 }
 
 /// The KHI 1:2 scene at `columns` upper-layer columns with `variant` (f64) to 1 τ_KH, the end
@@ -232,38 +223,47 @@ fn run_khi(variant: &Variant, columns: usize, pool: &rayon::ThreadPool) -> Resul
         return Err(Error::Usage("the KHI runs are f64 only".into()));
     }
     let spec = variant.spec;
-    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        pool.install(|| {
-            let setup = Khi::cin10_1to2();
-            let before = task_times();
-            let run = paper_checks::khi::run(&Request {
-                setup,
-                spec,
-                columns,
-                t_end: FIT_END,
-                snaps: Vec::new(),
-            })?;
-            let cpu = match (before, task_times()) {
-                (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
-                _ => None,
-            };
-            let ratio = growth(&run).rate() / theory_rate(&setup);
-            Ok(Outcome {
-                n: run.n,
-                steps: run.steps,
-                wall: run.wall_s,
-                cpu,
-                error: (1.0 - ratio).abs(),
-                l1: None,
-                ratio: None,
-                neighbours: None,
-                khi_rate: Some(ratio),
-            })
+    guarded(pool, || {
+        let setup = Khi::cin10_1to2();
+        let before = task_times();
+        let run = paper_checks::khi::run(&Request {
+            setup,
+            spec,
+            columns,
+            t_end: FIT_END,
+            snaps: Vec::new(),
+        })?;
+        let cpu = cpu_since(before);
+        let ratio = growth(&run).rate() / theory_rate(&setup);
+        Ok(Outcome {
+            n: run.n,
+            steps: run.steps,
+            wall: run.wall_s,
+            cpu,
+            error: (1.0 - ratio).abs(),
+            l1: None,
+            ratio: None,
+            neighbours: None,
+            khi_rate: Some(ratio),
         })
-    }));
-    match r {
-        Ok(r) => r,
-        Err(e) => Err(panic_message(e)),
+    })
+}
+
+/// Runs `f` on `pool`; a panic inside the library must not end a long matrix: it becomes a
+/// failed run.
+fn guarded(
+    pool: &rayon::ThreadPool,
+    f: impl FnOnce() -> Result<Outcome> + Send,
+) -> Result<Outcome> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(f)))
+        .unwrap_or_else(|e| Err(panic_message(e)))
+}
+
+/// (CPU time, run-queue wait) since `before` ([`task_times`]).
+fn cpu_since(before: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    match (before, task_times()) {
+        (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
+        _ => None,
     }
 }
 
@@ -286,10 +286,7 @@ fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome> {
     let start = Instant::now();
     let steps = sim.run_until(T_END, &mut |_| true)?;
     let wall = start.elapsed().as_secs_f64();
-    let cpu = match (before, task_times()) {
-        (Some(a), Some(b)) => Some((b.0 - a.0, b.1 - a.1)),
-        _ => None,
-    };
+    let cpu = cpu_since(before);
     let l1 = l1_errors(sod.exact(), sim.particles(), T_END);
     Ok(Outcome {
         n,
@@ -307,17 +304,10 @@ fn sod<T: Real>(spec: &SchemeSpec, n: usize) -> Result<Outcome> {
 fn run_sod(variant: &Variant, n: usize, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let spec = variant.spec;
     let precision = variant.precision;
-    // A panic inside the library must not end a long matrix: it becomes a failed run.
-    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        pool.install(|| match precision {
-            Precision::F64 => sod::<f64>(&spec, n),
-            Precision::F32 => sod::<f32>(&spec, n),
-        })
-    }));
-    match r {
-        Ok(r) => r,
-        Err(e) => Err(panic_message(e)),
-    }
+    guarded(pool, || match precision {
+        Precision::F64 => sod::<f64>(&spec, n),
+        Precision::F32 => sod::<f32>(&spec, n),
+    })
 }
 
 struct Row {
