@@ -29,7 +29,7 @@ pub use integrate::{DynSimulation, RunConfig, Simulation, State, StepInfo};
 pub use particles::{ParticleInit, Particles};
 pub use real::Real;
 pub use scene::Scene;
-pub use scheme::{Derivatives, ForceScheme, Gsph, Integrator, Order, StandardSph};
+pub use scheme::{COURANT, Derivatives, ForceScheme, Gsph, Integrator, Order, StandardSph};
 pub use timing::Timings;
 
 /// The README's examples, compiled and run as doctests.

@@ -14,16 +14,18 @@
 //!
 //! | family  | positional values                      | options                         |
 //! |---------|----------------------------------------|---------------------------------|
-//! | `sph`   | none                                   | `kernel`, `eta`, `gradh`, `balsara` |
-//! | `cw03`  | solver                                 | `kernel`, `eta`                 |
-//! | `gsph1` | solver / interpolant                   | `eta`, `sigma`                  |
-//! | `gsph2` | solver / interpolant / limiter         | `eta`, `sigma`                  |
+//! | `sph`   | none                                   | `kernel`, `eta`, `courant`, `gradh`, `balsara` |
+//! | `cw03`  | solver                                 | `kernel`, `eta`, `courant`      |
+//! | `gsph1` | solver / interpolant                   | `eta`, `courant`, `sigma`       |
+//! | `gsph2` | solver / interpolant / limiter         | `eta`, `courant`, `sigma`       |
 //!
 //! - solver: `exact` (default), `vanleer`, `hllc`, `acoustic`, `adaptive` ([`crate::riemann`]);
 //! - interpolant: `linear` (default), `cubic`, `point` ([`crate::interpolant`]);
 //! - limiter: `minmod` (default), `mc`, `vanleer`, `unlimited` ([`crate::limiter`]);
 //! - `kernel=m4|wendland-c2|wendland-c4|gaussian` ([`crate::kernel`]; default `m4`);
 //! - `eta=<number>`: η in h = η (m/ρ)^{1/D}, finite and positive (default [`Family::eta`]);
+//! - `courant=<number>`: the Courant number C of Δt = C h / v_sig ([`crate::scheme::courant_step`]),
+//!   finite and positive (default [`COURANT`]);
 //! - `sigma=1|sqrt2`: the force-kernel scale σ of [`Gsph::kernel_scale`] (default `sqrt2`);
 //! - `gradh=on|off`: the grad-h terms of [`StandardSph::grad_h`] (default `on`);
 //! - `balsara=on|off`: the Balsara switch of [`crate::scheme::Viscosity`] (default `off`).
@@ -38,8 +40,8 @@
 //! # Canonical form
 //!
 //! [`SchemeSpec`]'s `Display` writes the family, every positional value of the family, then the
-//! options that differ from their defaults in the order `kernel`, `eta`, `sigma`, `gradh`,
-//! `balsara`: `sph`, `cw03/exact`, `gsph1/exact/linear`, `gsph2/exact/linear/minmod`,
+//! options that differ from their defaults in the order `kernel`, `eta`, `courant`, `sigma`,
+//! `gradh`, `balsara`: `sph`, `cw03/exact`, `gsph1/exact/linear`, `gsph2/exact/linear/minmod`,
 //! `sph/eta=1.2/gradh=off`, `cw03/hllc/kernel=gaussian/eta=1.5`. Parsing the canonical form
 //! gives the spec back, and parsing any accepted spelling then writing it gives the canonical
 //! form. [`ForceScheme::name`] of a scheme built here is the canonical form of
@@ -77,6 +79,7 @@ use crate::limiter::{Limiter, Mc, Minmod, Unlimited, VanLeerLimiter};
 use crate::real::Real;
 use crate::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, VanLeer};
 use crate::scene::Scene;
+pub use crate::scheme::COURANT;
 use crate::scheme::{ForceScheme, Gsph, Order, StandardSph};
 
 /// Scheme family.
@@ -178,6 +181,8 @@ pub struct SphSpec {
     pub kernel: KernelKind,
     /// η; `None` is [`Family::eta`] of the dimension.
     pub eta: Option<f64>,
+    /// Courant number; `None` is [`COURANT`].
+    pub courant: Option<f64>,
     /// Grad-h terms ([`StandardSph::grad_h`]); off is the paper's Eq. 10.
     pub grad_h: bool,
     /// Balsara switch on the viscosity.
@@ -191,6 +196,8 @@ pub struct Cw03Spec {
     pub kernel: KernelKind,
     /// η; `None` is [`Family::eta`] of the dimension.
     pub eta: Option<f64>,
+    /// Courant number; `None` is [`COURANT`].
+    pub courant: Option<f64>,
 }
 
 /// I02 GSPH ([`Gsph::i02`], Gaussian kernel).
@@ -201,6 +208,8 @@ pub struct GsphSpec {
     pub interp: InterpKind,
     /// η; `None` is [`Family::eta`] (1.5).
     pub eta: Option<f64>,
+    /// Courant number; `None` is [`COURANT`].
+    pub courant: Option<f64>,
     pub sigma: KernelScale,
 }
 
@@ -258,6 +267,8 @@ pub enum SpecError {
     RepeatedOption { key: &'static str },
     /// η not a finite positive number.
     BadEta { found: String },
+    /// The Courant number not a finite positive number.
+    BadCourant { found: String },
     /// `gsph1` with the point interpolant and σ = 1 is the simplest GSPH; `cw03` is its name.
     IsCw03 { cw03: String },
 }
@@ -291,7 +302,7 @@ impl fmt::Display for SpecError {
             ),
             SpecError::UnknownOption { key } => write!(
                 f,
-                "unknown option '{key}' (expected kernel, eta, sigma, gradh or balsara)"
+                "unknown option '{key}' (expected kernel, eta, courant, sigma, gradh or balsara)"
             ),
             SpecError::OptionNotForFamily { family, key } => {
                 write!(f, "{} takes no option {key}", family.as_str())?;
@@ -306,6 +317,9 @@ impl fmt::Display for SpecError {
             SpecError::RepeatedOption { key } => write!(f, "option {key} given twice"),
             SpecError::BadEta { found } => {
                 write!(f, "eta must be a finite positive number, got '{found}'")
+            }
+            SpecError::BadCourant { found } => {
+                write!(f, "courant must be a finite positive number, got '{found}'")
             }
             SpecError::IsCw03 { cw03 } => write!(
                 f,
@@ -447,15 +461,15 @@ impl Family {
     /// The options (`key=value`) the family takes.
     pub fn options(&self) -> &'static [&'static str] {
         match self {
-            Family::Sph => &["kernel", "eta", "gradh", "balsara"],
-            Family::Cw03 => &["kernel", "eta"],
-            Family::Gsph1 | Family::Gsph2 => &["eta", "sigma"],
+            Family::Sph => &["kernel", "eta", "courant", "gradh", "balsara"],
+            Family::Cw03 => &["kernel", "eta", "courant"],
+            Family::Gsph1 | Family::Gsph2 => &["eta", "courant", "sigma"],
         }
     }
 
     fn positional_help(&self) -> &'static str {
         match self {
-            Family::Sph => "standard SPH takes only options (kernel, eta, gradh, balsara)",
+            Family::Sph => "standard SPH takes only options (kernel, eta, courant, gradh, balsara)",
             Family::Cw03 => {
                 "cw03 takes a Riemann solver (its interpolant is point, its order first)"
             }
@@ -563,15 +577,18 @@ impl fmt::Display for SchemeSpec {
                 opts.push(("kernel", k.as_str().to_string()));
             }
         };
-        let eta = |opts: &mut Vec<(&str, String)>, e: Option<f64>| {
+        let eta = |opts: &mut Vec<(&str, String)>, e: Option<f64>, c: Option<f64>| {
             if let Some(e) = e {
                 opts.push(("eta", e.to_string()));
+            }
+            if let Some(c) = c {
+                opts.push(("courant", c.to_string()));
             }
         };
         match self {
             SchemeSpec::Sph(s) => {
                 kernel(&mut opts, s.kernel);
-                eta(&mut opts, s.eta);
+                eta(&mut opts, s.eta, s.courant);
                 if !s.grad_h {
                     opts.push(("gradh", on_off(s.grad_h).to_string()));
                 }
@@ -582,11 +599,11 @@ impl fmt::Display for SchemeSpec {
             }
             SchemeSpec::Cw03(s) => {
                 kernel(&mut opts, s.kernel);
-                eta(&mut opts, s.eta);
+                eta(&mut opts, s.eta, s.courant);
                 write_parts(f, Family::Cw03, &[s.solver.as_str()], &opts)
             }
             SchemeSpec::Gsph(s) => {
-                eta(&mut opts, s.eta);
+                eta(&mut opts, s.eta, s.courant);
                 if s.sigma != KernelScale::Sqrt2 {
                     opts.push(("sigma", s.sigma.as_str().to_string()));
                 }
@@ -617,6 +634,15 @@ fn parse_on_off(what: &'static str, v: &str) -> Result<bool, SpecError> {
             what,
             found: v.to_string(),
             expected: "on or off",
+        }),
+    }
+}
+
+fn parse_courant(v: &str) -> Result<f64, SpecError> {
+    match v.parse::<f64>() {
+        Ok(c) if c.is_finite() && c > 0.0 => Ok(c),
+        _ => Err(SpecError::BadCourant {
+            found: v.to_string(),
         }),
     }
 }
@@ -677,6 +703,7 @@ impl FromStr for SchemeSpec {
             let key: &'static str = match key {
                 "kernel" => "kernel",
                 "eta" => "eta",
+                "courant" => "courant",
                 "sigma" => "sigma",
                 "gradh" => "gradh",
                 "balsara" => "balsara",
@@ -693,6 +720,10 @@ impl FromStr for SchemeSpec {
                 return Err(SpecError::RepeatedOption { key });
             }
             seen.push(key);
+            if key == "courant" {
+                *spec.courant_option() = Some(parse_courant(value)?);
+                continue;
+            }
             match (&mut spec, key) {
                 (SchemeSpec::Sph(p), "kernel") => p.kernel = value.parse()?,
                 (SchemeSpec::Cw03(c), "kernel") => c.kernel = value.parse()?,
@@ -814,6 +845,7 @@ impl SchemeSpec {
             Family::Sph => SchemeSpec::Sph(SphSpec {
                 kernel: KernelKind::M4,
                 eta: None,
+                courant: None,
                 grad_h: true,
                 balsara: false,
             }),
@@ -821,6 +853,7 @@ impl SchemeSpec {
                 solver: SolverKind::Exact,
                 kernel: KernelKind::M4,
                 eta: None,
+                courant: None,
             }),
             Family::Gsph1 | Family::Gsph2 => SchemeSpec::Gsph(GsphSpec {
                 order: if family == Family::Gsph1 {
@@ -831,6 +864,7 @@ impl SchemeSpec {
                 solver: SolverKind::Exact,
                 interp: InterpKind::Linear,
                 eta: None,
+                courant: None,
                 sigma: KernelScale::Sqrt2,
             }),
         }
@@ -883,6 +917,26 @@ impl SchemeSpec {
         }
     }
 
+    fn courant_option(&mut self) -> &mut Option<f64> {
+        match self {
+            SchemeSpec::Sph(s) => &mut s.courant,
+            SchemeSpec::Cw03(s) => &mut s.courant,
+            SchemeSpec::Gsph(s) => &mut s.courant,
+        }
+    }
+
+    /// The Courant number of the scheme: the spec's, else [`COURANT`].
+    pub fn courant(&self) -> f64 {
+        let mut s = *self;
+        s.courant_option().unwrap_or(COURANT)
+    }
+
+    /// The same spec with the Courant number set (`None`: [`COURANT`]).
+    pub fn with_courant(mut self, courant: Option<f64>) -> Self {
+        *self.courant_option() = courant;
+        self
+    }
+
     /// η of the scheme built in `dim` dimensions: the spec's, else [`Family::eta`].
     pub fn eta(&self, dim: usize) -> f64 {
         let mut s = *self;
@@ -895,20 +949,25 @@ impl SchemeSpec {
         self
     }
 
-    /// The spec with an η equal to the family's default in `dim` dimensions left out: both
-    /// build the same scheme in `dim` dimensions, and its [`ForceScheme::name`] is this spec's
-    /// canonical form.
+    /// The spec with an η equal to the family's default in `dim` dimensions, and a Courant
+    /// number equal to [`COURANT`], left out: both build the same scheme in `dim` dimensions,
+    /// and its [`ForceScheme::name`] is this spec's canonical form.
     pub fn in_dim(mut self, dim: usize) -> Self {
         let default = self.family().eta(dim);
         let eta = self.eta_option();
         if *eta == Some(default) {
             *eta = None;
         }
+        let courant = self.courant_option();
+        if *courant == Some(COURANT) {
+            *courant = None;
+        }
         self
     }
 
-    /// Checks what the types cannot: η finite and positive, and no I02 spelling of CW03
-    /// (`gsph1` with the point interpolant and σ = 1). Every spec that parses passes.
+    /// Checks what the types cannot: η and the Courant number finite and positive, and no I02
+    /// spelling of CW03 (`gsph1` with the point interpolant and σ = 1). Every spec that parses
+    /// passes.
     pub fn validate(&self) -> Result<(), SpecError> {
         let mut s = *self;
         if let Some(e) = *s.eta_option()
@@ -916,6 +975,13 @@ impl SchemeSpec {
         {
             return Err(SpecError::BadEta {
                 found: e.to_string(),
+            });
+        }
+        if let Some(c) = *s.courant_option()
+            && !(c.is_finite() && c > 0.0)
+        {
+            return Err(SpecError::BadCourant {
+                found: c.to_string(),
             });
         }
         if let SchemeSpec::Gsph(g) = self
@@ -927,6 +993,7 @@ impl SchemeSpec {
                 solver: g.solver,
                 kernel: KernelKind::Gaussian,
                 eta: Some(g.eta.unwrap_or(Family::Gsph1.eta(1))),
+                courant: g.courant,
             });
             return Err(SpecError::IsCw03 {
                 cw03: cw03.to_string(),
@@ -938,19 +1005,23 @@ impl SchemeSpec {
     /// Builds the chosen scheme in `D` dimensions and hands it to `visitor`: [`StandardSph::new`]
     /// with the kernel, η, grad-h and Balsara options; [`Gsph::cw03`] with the kernel, solver and
     /// η; [`Gsph::i02`] with the Gaussian kernel, interpolant ([`Cubic::new`] for `cubic`),
-    /// solver, order and η, then the limiter ([`Gsph::with_limiter`]) and σ. Solvers have their
-    /// default tolerances.
+    /// solver, order and η, then the limiter ([`Gsph::with_limiter`]) and σ; every scheme with
+    /// the spec's Courant number. Solvers have their default tolerances.
     pub fn visit<T: Real, const D: usize, V: SchemeVisitor<T, D>>(&self, visitor: V) -> V::Output {
         let eta = self.eta(D);
+        let courant = self.courant();
         match *self {
             SchemeSpec::Sph(s) => with_kernel!(s.kernel, |k| {
                 let mut scheme = StandardSph::new(k, eta);
+                scheme.courant = courant;
                 scheme.grad_h = s.grad_h;
                 scheme.viscosity.balsara = s.balsara;
                 visitor.visit(scheme)
             }),
             SchemeSpec::Cw03(s) => with_kernel!(s.kernel, |k| with_solver!(s.solver, |r| {
-                visitor.visit(Gsph::cw03(k, r, eta))
+                let mut scheme = Gsph::cw03(k, r, eta);
+                scheme.courant = courant;
+                visitor.visit(scheme)
             })),
             SchemeSpec::Gsph(s) => {
                 let sigma = s.sigma.value();
@@ -958,6 +1029,7 @@ impl SchemeSpec {
                     GsphOrder::First => with_interp!(s.interp, |i| with_solver!(s.solver, |r| {
                         let mut scheme = Gsph::i02(Gaussian, i, r, Order::First, eta);
                         scheme.kernel_scale = sigma;
+                        scheme.courant = courant;
                         visitor.visit(scheme)
                     })),
                     GsphOrder::Second(l) => with_interp!(s.interp, |i| with_solver!(
@@ -966,6 +1038,7 @@ impl SchemeSpec {
                             let mut scheme =
                                 Gsph::i02(Gaussian, i, r, Order::Second, eta).with_limiter(lim);
                             scheme.kernel_scale = sigma;
+                            scheme.courant = courant;
                             visitor.visit(scheme)
                         })
                     )),
@@ -1110,10 +1183,26 @@ impl<T: Real, const D: usize> SchemeVisitor<T, D> for Build<T, D> {
     }
 }
 
+/// The parts of a built [`StandardSph`] that its name shows.
+pub(crate) struct SphParts<'a> {
+    pub kernel: &'a str,
+    pub eta: f64,
+    pub courant: f64,
+    pub grad_h: bool,
+    pub balsara: bool,
+}
+
 /// [`ForceScheme::name`] of standard SPH: the canonical spec of the scheme's kernel, η (in `dim`
-/// dimensions), grad-h and Balsara settings, with `kernel` the kernel's `name()` (written as
-/// it is when no spec builds that kernel).
-pub(crate) fn sph_name(kernel: &str, eta: f64, grad_h: bool, balsara: bool, dim: usize) -> String {
+/// dimensions), Courant number, grad-h and Balsara settings, with the kernel written by its
+/// `name()` when no spec builds that kernel.
+pub(crate) fn sph_name(p: &SphParts<'_>, dim: usize) -> String {
+    let SphParts {
+        kernel,
+        eta,
+        courant,
+        grad_h,
+        balsara,
+    } = *p;
     let (kind, kernel) = token(
         KernelKind::ALL,
         KernelKind::component_name,
@@ -1124,6 +1213,7 @@ pub(crate) fn sph_name(kernel: &str, eta: f64, grad_h: bool, balsara: bool, dim:
         let spec = SchemeSpec::Sph(SphSpec {
             kernel: kind,
             eta: Some(eta),
+            courant: Some(courant),
             grad_h,
             balsara,
         });
@@ -1134,6 +1224,9 @@ pub(crate) fn sph_name(kernel: &str, eta: f64, grad_h: bool, balsara: bool, dim:
     let mut opts = vec![("kernel", kernel)];
     if eta != Family::Sph.eta(dim) {
         opts.push(("eta", eta.to_string()));
+    }
+    if courant != COURANT {
+        opts.push(("courant", courant.to_string()));
     }
     if !grad_h {
         opts.push(("gradh", "off".into()));
@@ -1156,6 +1249,7 @@ pub(crate) struct GsphParts<'a> {
     pub order: Order,
     pub sigma: f64,
     pub eta: f64,
+    pub courant: f64,
 }
 
 /// [`ForceScheme::name`] of [`Gsph`]: the canonical spec of the scheme in `dim` dimensions
@@ -1213,6 +1307,7 @@ pub(crate) fn gsph_name(p: &GsphParts<'_>, dim: usize) -> String {
             solver: s,
             kernel: k,
             eta: Some(p.eta),
+            courant: Some(p.courant),
         })),
         (false, Some(KernelKind::Gaussian), Some(i), Some(s), Some(l), Some(sigma)) => {
             Some(SchemeSpec::Gsph(GsphSpec {
@@ -1224,6 +1319,7 @@ pub(crate) fn gsph_name(p: &GsphParts<'_>, dim: usize) -> String {
                 solver: s,
                 interp: i,
                 eta: Some(p.eta),
+                courant: Some(p.courant),
                 sigma,
             }))
         }
@@ -1251,6 +1347,9 @@ pub(crate) fn gsph_name(p: &GsphParts<'_>, dim: usize) -> String {
     }
     if p.eta != family.eta(dim) {
         opts.push(("eta", p.eta.to_string()));
+    }
+    if p.courant != COURANT {
+        opts.push(("courant", p.courant.to_string()));
     }
     if !cw03 && sigma_kind != Some(KernelScale::Sqrt2) {
         let v = match sigma_kind {

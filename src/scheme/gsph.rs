@@ -87,7 +87,7 @@ impl<K, I, S> Gsph<K, I, S, Minmod> {
                 tol: 1e-6,
                 max_iter: 50,
             },
-            courant: 0.3,
+            courant: super::COURANT,
             i02_constraints: None,
         }
     }
@@ -191,6 +191,7 @@ where
             order: self.order,
             sigma: self.kernel_scale,
             eta: self.h_mode.eta(),
+            courant: self.courant,
         };
         crate::select::gsph_name(&parts, D)
     }

@@ -150,6 +150,9 @@ pub trait ForceScheme<T: Real, const D: usize>: Send + Sync {
     ) -> Result<()>;
 }
 
+/// The Courant number C of [`courant_step`] in the schemes' constructors.
+pub const COURANT: f64 = 0.3;
+
 /// Courant step `C · min_i h_i / v_sig,i` with the signal velocity
 /// v_sig,i = max_j (c_i + c_j − 3 min(0, v_ij·e_ij)) over the force neighbours (and 2 c_i for an
 /// isolated particle), and the particle i that attains the minimum (the lowest index on a tie,

@@ -73,7 +73,7 @@ impl<K> StandardSph<K> {
                 max_iter: 50,
             },
             viscosity: Viscosity::default(),
-            courant: 0.3,
+            courant: super::COURANT,
             integrator: Integrator::Kdk,
             grad_h: true,
         }
@@ -127,15 +127,16 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
 
     /// The canonical [`crate::select::SchemeSpec`] name of the scheme (see
     /// [`crate::select`]): `sph`, then the kernel, η, grad-h and Balsara settings that differ
-    /// from the defaults in `D` dimensions.
+    /// from the defaults in `D` dimensions, and the Courant number if it is not [`super::COURANT`].
     fn name(&self) -> String {
-        crate::select::sph_name(
-            self.kernel.name(),
-            self.h_mode.eta(),
-            self.grad_h,
-            self.viscosity.balsara,
-            D,
-        )
+        let parts = crate::select::SphParts {
+            kernel: self.kernel.name(),
+            eta: self.h_mode.eta(),
+            courant: self.courant,
+            grad_h: self.grad_h,
+            balsara: self.viscosity.balsara,
+        };
+        crate::select::sph_name(&parts, D)
     }
 
     fn uses_reverse(&self) -> bool {

@@ -24,17 +24,23 @@ const ETAS: [Option<f64>; 6] = [
     Some(3.0e5),
 ];
 
+/// Courant numbers of the tests, one beside each of [`ETAS`]: `None`, the default written out,
+/// and numbers whose shortest decimal form is short or long.
+const COURANTS: [Option<f64>; 6] = [None, Some(0.3), Some(0.15), None, Some(0.123456789), Some(1.0)];
+
 /// Every spec that parses (every combination of family, kernel, solver, interpolant, limiter,
-/// σ, grad-h and Balsara, with the η values of [`ETAS`]).
+/// σ, grad-h and Balsara, with the η values of [`ETAS`], each with its Courant number of
+/// [`COURANTS`]).
 fn all_specs() -> Vec<SchemeSpec> {
     let mut out = Vec::new();
-    for eta in ETAS {
+    for (eta, courant) in ETAS.into_iter().zip(COURANTS) {
         for &kernel in KernelKind::ALL {
             for grad_h in [true, false] {
                 for balsara in [true, false] {
                     out.push(SchemeSpec::Sph(SphSpec {
                         kernel,
                         eta,
+                        courant,
                         grad_h,
                         balsara,
                     }));
@@ -45,6 +51,7 @@ fn all_specs() -> Vec<SchemeSpec> {
                     solver,
                     kernel,
                     eta,
+                    courant,
                 }));
             }
         }
@@ -59,6 +66,7 @@ fn all_specs() -> Vec<SchemeSpec> {
                             solver,
                             interp,
                             eta,
+                            courant,
                             sigma,
                         });
                         if spec.validate().is_ok() {
@@ -89,7 +97,15 @@ impl Arbitrary for AnySpec {
                 Some(if x.is_finite() && x > 0.0 { x } else { 1.3 })
             }
         };
-        AnySpec(spec.with_eta(eta))
+        let courant = match u8::arbitrary(g) % 3 {
+            0 => None,
+            1 => Some(*g.choose(&[0.1, 0.2, 0.3, 0.5, 1.0]).unwrap()),
+            _ => {
+                let x = f64::arbitrary(g).abs();
+                Some(if x.is_finite() && x > 0.0 { x } else { 0.25 })
+            }
+        };
+        AnySpec(spec.with_eta(eta).with_courant(courant))
     }
 }
 
@@ -145,6 +161,11 @@ fn canonical_forms() {
             "gsph2/exact/point/minmod/sigma=1",
         ),
         ("gsph2/eta=2e0", "gsph2/exact/linear/minmod/eta=2"),
+        (
+            "gsph2/sigma=1/courant=0.20/eta=1.2",
+            "gsph2/exact/linear/minmod/eta=1.2/courant=0.2/sigma=1",
+        ),
+        ("sph/courant=0.3", "sph/courant=0.3"),
     ] {
         let spec: SchemeSpec = input.parse().unwrap_or_else(|e| panic!("{input}: {e}"));
         assert_eq!(spec.to_string(), canonical, "{input}");
@@ -175,7 +196,7 @@ fn errors_name_what_is_wrong() {
                 found: "hllc".into(),
             },
             "sph takes no Riemann solver ('hllc'): standard SPH takes only options \
-             (kernel, eta, gradh, balsara)",
+             (kernel, eta, courant, gradh, balsara)",
         ),
         (
             "cw03/exact/linear",
@@ -292,7 +313,7 @@ fn errors_name_what_is_wrong() {
             UnknownOption {
                 key: "colour".into(),
             },
-            "unknown option 'colour' (expected kernel, eta, sigma, gradh or balsara)",
+            "unknown option 'colour' (expected kernel, eta, courant, sigma, gradh or balsara)",
         ),
         (
             "gsph2/kernel=m4",
@@ -301,7 +322,7 @@ fn errors_name_what_is_wrong() {
                 key: "kernel",
             },
             "gsph2 takes no option kernel (I02's density interpolants and sigma = sqrt2 are \
-             derived for the Gaussian kernel); its options: eta, sigma",
+             derived for the Gaussian kernel); its options: eta, courant, sigma",
         ),
         (
             "sph/sigma=1",
@@ -309,7 +330,7 @@ fn errors_name_what_is_wrong() {
                 family: Family::Sph,
                 key: "sigma",
             },
-            "sph takes no option sigma; its options: kernel, eta, gradh, balsara",
+            "sph takes no option sigma; its options: kernel, eta, courant, gradh, balsara",
         ),
         (
             "cw03/gradh=off",
@@ -317,7 +338,7 @@ fn errors_name_what_is_wrong() {
                 family: Family::Cw03,
                 key: "gradh",
             },
-            "cw03 takes no option gradh; its options: kernel, eta",
+            "cw03 takes no option gradh; its options: kernel, eta, courant",
         ),
         (
             "sph/eta=1/eta=2",
@@ -363,6 +384,30 @@ fn errors_name_what_is_wrong() {
             "eta must be a finite positive number, got ''",
         ),
         (
+            "gsph2/courant=0",
+            BadCourant { found: "0".into() },
+            "courant must be a finite positive number, got '0'",
+        ),
+        (
+            "cw03/courant=-0.3",
+            BadCourant {
+                found: "-0.3".into(),
+            },
+            "courant must be a finite positive number, got '-0.3'",
+        ),
+        (
+            "sph/courant=NaN",
+            BadCourant {
+                found: "NaN".into(),
+            },
+            "courant must be a finite positive number, got 'NaN'",
+        ),
+        (
+            "gsph1/courant=0.2/courant=0.3",
+            RepeatedOption { key: "courant" },
+            "option courant given twice",
+        ),
+        (
             "gsph1/hllc/point/sigma=1",
             IsCw03 {
                 cw03: "cw03/hllc/kernel=gaussian/eta=1.5".into(),
@@ -381,6 +426,13 @@ fn errors_name_what_is_wrong() {
     assert_eq!(
         bad.validate(),
         Err(SpecError::BadEta { found: "-1".into() })
+    );
+    let bad = SchemeSpec::of(Family::Gsph2).with_courant(Some(f64::INFINITY));
+    assert_eq!(
+        bad.validate(),
+        Err(SpecError::BadCourant {
+            found: "inf".into()
+        })
     );
 }
 
@@ -559,5 +611,29 @@ fn boxed_simulation_refuses_four_dimensions() {
         }
         Err(e) => panic!("wrong error: {e}"),
         Ok(_) => panic!("a 4-D spec simulation was built"),
+    }
+}
+
+/// `courant=` sets the Courant number of the step: on a Sod tube at rest (the force criterion
+/// does not bind at the first step, a = 0 away from the diaphragm and the Courant step is
+/// C h / (2c) there), the first step at C = 0.15 is half the step at the default C = 0.3, for
+/// every family.
+#[test]
+fn courant_option_sets_the_step() {
+    use gsph::scene::ShockTube;
+    use gsph::{COURANT, RunConfig};
+    for family in ["sph", "cw03", "gsph1", "gsph2"] {
+        let first_dt = |spec: &str| {
+            let spec: SchemeSpec = spec.parse().unwrap();
+            let scene = ShockTube::sod().scene::<f64, 1>(200, spec.eta(1)).unwrap();
+            let mut sim = spec.simulation(scene, RunConfig::default()).unwrap();
+            sim.advance(1.0).unwrap().dt
+        };
+        let default = first_dt(family);
+        let half = first_dt(&format!("{family}/courant={}", COURANT / 2.0));
+        assert!(
+            (half / default - 0.5).abs() < 1e-12,
+            "{family}: dt {half} at C/2 against {default} at C"
+        );
     }
 }
