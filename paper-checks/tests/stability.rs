@@ -134,10 +134,43 @@ fn check_rows_pass_at_a_small_configuration() {
         shock_n: 300,
         shock_schemes: vec!["sph".parse().unwrap(), "gsph2".parse().unwrap()],
         toro_tests: vec![1, 3],
+        pairing: None,
+        sedov: None,
+        courant: vec![(
+            "sph".parse().unwrap(),
+            paper_checks::stability::courant::Test::Sod,
+        )],
     };
     let dir = std::env::temp_dir().join("paper-checks-stability-test");
     let rows = stability::check(&config, Some(&dir)).unwrap();
     assert!(rows.iter().all(|r| r.check == "stability"));
     assert!(dir.join("stability.png").exists() && dir.join("stability_chart.csv").exists());
+    assert!(dir.join("stability_courant.csv").exists());
     assert_all(&rows);
+}
+
+/// On Sod's tube, standard SPH and I02 second order are stable at the default Courant number,
+/// and standard SPH's explicit step has a limit within the scan (an explicit step is stable
+/// only up to a Courant number of order one: there the error measure grows by orders of
+/// magnitude or the run stops).
+#[test]
+fn default_courant_is_stable_and_sph_has_a_limit_on_sod() {
+    use paper_checks::stability::courant::{self, GROWTH, SCAN, Test};
+    for name in ["sph", "gsph2"] {
+        let spec = name.parse().unwrap();
+        let s = courant::search(&spec, Test::Sod).unwrap();
+        let at = s.at(gsph::COURANT).unwrap();
+        assert!(at.stable, "{name}: {:?} against {}", at.error, s.reference);
+        assert!(s.c_max > gsph::COURANT, "{name}: C_max {}", s.c_max);
+        if name == "sph" {
+            assert!(!s.all_stable && s.c_max < SCAN[SCAN.len() - 1], "{s:?}");
+            // Past the limit, the error is far beyond the criterion, not at its edge.
+            let beyond = s.points.iter().filter(|p| p.courant > s.c_max + 0.2);
+            for p in beyond {
+                if let Ok(e) = p.error {
+                    assert!(e > 5.0 * GROWTH * s.reference, "{name} at C = {}: {e}", p.courant);
+                }
+            }
+        }
+    }
 }

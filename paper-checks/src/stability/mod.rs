@@ -30,6 +30,21 @@
 //! The second-order schemes are not: their limited slopes are homogeneous of degree one but
 //! not linear in the perturbation, so they are not charted.
 //!
+//! # Nonlinear pairing ([`pairing`])
+//!
+//! Standard SPH on the hexagonal lattice with small random offsets, run for 200 Δx/c: the
+//! smallest pair distance against the linear chart's verdict for each kernel and η.
+//!
+//! # Sedov-Taylor blast ([`sedov`])
+//!
+//! A 2-D point blast against the self-similar radius ξ0 (E t²/ρ0)^{1/4} (ξ0 from the similarity
+//! equations) and its exponent ½, for the four families.
+//!
+//! # Largest stable Courant number ([`courant`])
+//!
+//! For the four families on Sod's tube and on the shear layer, by a scan and a bisection with
+//! the force criterion off; asserted: the default [`gsph::COURANT`] is stable.
+//!
 //! # Strong shocks ([`shocks`])
 //!
 //! Toro's tests 1-5 for every scheme and solver, and the total-variation excess at the Sod shock
@@ -38,7 +53,11 @@
 //! the contact ([`shocks::ShockMetrics::shock_oscillation`]) than minmod. Reported against
 //! [`OSCILLATION`]: whether minmod's profile is monotone there (it is not, at the 10 % level).
 
+pub mod courant;
+pub mod interface;
 pub mod output;
+pub mod pairing;
+pub mod sedov;
 pub mod shocks;
 pub mod spectrum;
 
@@ -76,6 +95,21 @@ pub struct Config {
     pub shock_schemes: Vec<SchemeSpec>,
     /// Toro tests run (1-5).
     pub toro_tests: Vec<usize>,
+    /// The nonlinear pairing runs (none if `None`).
+    pub pairing: Option<pairing::PairingConfig>,
+    /// The Sedov blasts (none if `None`).
+    pub sedov: Option<sedov::Config>,
+    /// The Courant searches: scheme and test.
+    pub courant: Vec<(SchemeSpec, courant::Test)>,
+}
+
+/// The four families at their defaults: `sph`, `cw03/exact`, `gsph1/exact/linear`,
+/// `gsph2/exact/linear/minmod`.
+pub fn families() -> Vec<SchemeSpec> {
+    gsph::select::Family::ALL
+        .iter()
+        .map(|f| SchemeSpec::of(*f))
+        .collect()
 }
 
 /// η = 1.05, 1.15, …, `hi`: values whose lattice distances miss the kernels' break points (see
@@ -106,6 +140,12 @@ impl Config {
             shock_n: 400,
             shock_schemes: shocks::all_schemes()?,
             toro_tests: (1..=5).collect(),
+            pairing: Some(pairing::PairingConfig::standard()),
+            sedov: Some(sedov::standard()?),
+            courant: [courant::Test::Sod, courant::Test::Shear]
+                .into_iter()
+                .flat_map(|t| families().into_iter().map(move |s| (s, t)))
+                .collect(),
         })
     }
 }
@@ -200,6 +240,9 @@ pub struct Results {
     pub toro: Vec<ShockRun>,
     /// Sod with each limiter of [`shocks::limiter_schemes`].
     pub limiters: Vec<ShockRun>,
+    pub pairing: Vec<pairing::PairingRun>,
+    pub sedov: Vec<sedov::SedovRun>,
+    pub courant: Vec<courant::Search>,
 }
 
 /// Runs the spectra and the tubes of `config`.
@@ -236,10 +279,26 @@ pub fn compute(config: &Config) -> Result<Results> {
         .par_iter()
         .map(|s| shocks::run_tube(s, 1, shocks::SOD_N, shocks::SOD_T))
         .collect::<Result<Vec<_>>>()?;
+    let pairing = match &config.pairing {
+        Some(p) => pairing::run_cells(p)?,
+        None => Vec::new(),
+    };
+    let sedov = match &config.sedov {
+        Some(s) => sedov::compute(s)?,
+        None => Vec::new(),
+    };
+    let courant = config
+        .courant
+        .iter()
+        .map(|(s, t)| courant::search(s, *t))
+        .collect::<Result<Vec<_>>>()?;
     Ok(Results {
         chart,
         toro,
         limiters,
+        pairing,
+        sedov,
+        courant,
     })
 }
 
@@ -509,6 +568,11 @@ pub fn rows(config: &Config, results: &Results) -> Vec<Row> {
             cmp,
         ));
     }
+    if let Some(p) = &config.pairing {
+        rows.extend(pairing::rows(p, &results.pairing));
+    }
+    rows.extend(sedov::rows(&results.sedov));
+    rows.extend(courant::rows(&results.courant));
     rows
 }
 

@@ -1,5 +1,7 @@
 //! The outputs of the stability check: `stability_chart.csv` (every spectrum of the chart),
-//! `stability_toro.csv` (every tube run) and `stability.png` (the pairing chart as a heat map
+//! `stability_toro.csv` (every tube run), `stability_courant.csv` (every run of the Courant
+//! searches), `stability_pairing.csv` (the nonlinear pairing runs), `stability_sedov.csv` (the
+//! blast radius at each sample time) and `stability.png` (the pairing chart as a heat map
 //! and as curves against η).
 
 use std::path::Path;
@@ -170,5 +172,64 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
         crate::plot::render(&fig, &path)?;
         files.push(path.display().to_string());
     }
+    let mut csv = String::from("scheme,test,courant,error_over_reference,stable,stopped\n");
+    for search in &results.courant {
+        for p in &search.points {
+            let (ratio, stopped) = match &p.error {
+                Ok(e) => (format!("{:.6e}", e / search.reference), String::new()),
+                Err(e) => (String::new(), format!("\"{}\"", e.replace('"', "'"))),
+            };
+            csv.push_str(&format!(
+                "{},{},{},{ratio},{},{stopped}\n",
+                search.spec,
+                search.test.name(),
+                p.courant,
+                p.stable
+            ));
+        }
+    }
+    files.push(write(dir, "stability_courant.csv", &csv)?);
+
+    let mut csv = String::from(
+        "kernel,eta,linear_min_omega2,t_end,min_pair_end,min_pair_min,t_paired,density_scatter,mach_rms,steps,seconds,error\n",
+    );
+    for r in &results.pairing {
+        csv.push_str(&format!(
+            "{},{},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.2},{}\n",
+            r.cell.kernel.name(),
+            r.cell.eta,
+            r.linear,
+            r.t,
+            r.min_pair_end,
+            r.min_pair_min,
+            opt(r.t_paired),
+            r.density_scatter,
+            r.mach_rms,
+            r.steps,
+            r.seconds,
+            r.error.as_deref().map(|e| format!("\"{}\"", e.replace('"', "'"))).unwrap_or_default()
+        ));
+    }
+    files.push(write(dir, "stability_pairing.csv", &csv)?);
+
+    let mut csv = String::from(
+        "scheme,n,t,r_self_similar,r_half,r_peak,rho_max_over_4rho0,outcome\n",
+    );
+    for r in &results.sedov {
+        for smp in &r.samples {
+            csv.push_str(&format!(
+                "{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},\"{}\"\n",
+                r.spec,
+                r.n,
+                smp.t,
+                smp.r_self_similar,
+                smp.r_half,
+                smp.r_peak,
+                smp.rho_max / 4.0,
+                r.outcome
+            ));
+        }
+    }
+    files.push(write(dir, "stability_sedov.csv", &csv)?);
     Ok(files)
 }

@@ -200,20 +200,33 @@ pub fn metrics(tube: &ShockTube, particles: &gsph::Particles<f64, 1>, t: f64) ->
 
 /// Runs `spec` on Toro's test `k` with `n` particles to `t_end`.
 pub fn run_tube(spec: &SchemeSpec, k: usize, n: usize, t_end: f64) -> Result<ShockRun> {
+    run_tube_with(spec, k, n, t_end, RunConfig::default()).map(|(run, _)| run)
+}
+
+/// [`run_tube`] with the run parameters `config`; also returns the final particle positions.
+pub fn run_tube_with(
+    spec: &SchemeSpec,
+    k: usize,
+    n: usize,
+    t_end: f64,
+    config: RunConfig,
+) -> Result<(ShockRun, Vec<f64>)> {
     let tube = toro_tube(k)?;
     let scene = tube.scene::<f64, 1>(n, spec.eta(1))?;
-    let mut sim = spec.simulation(scene, RunConfig::default())?;
+    let mut sim = spec.simulation(scene, config)?;
     let outcome = match sim.run_until(t_end, &mut |s| s.step() < MAX_STEPS) {
         Err(e) => Outcome::Failed(e),
         Ok(_) if sim.time() < t_end * (1.0 - 1e-12) => Outcome::StepCap { t: sim.time() },
         Ok(_) => Outcome::Completed(metrics(&tube, sim.particles(), t_end)),
     };
-    Ok(ShockRun {
+    let x = sim.particles().x.iter().map(|x| x[0]).collect();
+    let run = ShockRun {
         spec: spec.to_string(),
         test: k,
         t_end,
         outcome,
-    })
+    };
+    Ok((run, x))
 }
 
 /// Every scheme and solver: `sph`, then `cw03`, `gsph1` and `gsph2` (linear interpolant,

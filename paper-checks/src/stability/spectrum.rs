@@ -285,16 +285,19 @@ pub fn lattice_scene(
         return Err(Error::Usage(format!("stability lattice: η = {eta}")));
     }
     let domain = Domain::uniform(Vector2::zeros(), lattice.size(), Boundary::Periodic)?;
-    let x = lattice.positions();
+    Ok((domain, IdealGas::new(GAMMA)?, at_rest(lattice.positions(), eta)?))
+}
+
+/// Particles at `x` at rest: unit masses, u = [`U0`], h = η.
+pub fn at_rest(x: Vec<Vector2<f64>>, eta: f64) -> Result<Particles<f64, 2>> {
     let count = x.len();
-    let particles = Particles::new(ParticleInit {
+    Ok(Particles::new(ParticleInit {
         v: vec![Vector2::zeros(); count],
         m: vec![1.0; count],
         u: vec![U0; count],
         h: vec![eta; count],
         x,
-    })?;
-    Ok((domain, IdealGas::new(GAMMA)?, particles))
+    })?)
 }
 
 /// The assembled Jacobian and what it was taken of.
