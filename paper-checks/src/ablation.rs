@@ -26,6 +26,12 @@
 //! over the other factors' levels ([`effects`]). Static state: P* = P₀ for every pair (the
 //! Riemann problems are contacts), so the solver and the order do not enter.
 //!
+//! # Contrast 1:100
+//!
+//! [`contrast_cases`] (1-D and 2-D at 1:[`CONTRAST`]) for [`contrast_variants`]: the peak
+//! force of each scheme over Eq. 10 SPH's at the same contrast, beside the same ratio at 1:2
+//! and 1:10, where each scheme stops working (reported, [`contrast_rows`]).
+//!
 //! # Fig. 2
 //!
 //! The damping test of [`crate::fig2`] (N = 2520, to 4 t_sc) for a subset of the matrix
@@ -192,6 +198,76 @@ pub fn cases() -> Vec<Case> {
     for dim in [1, 2] {
         for ratio in [2.0, 10.0] {
             out.push(Case { dim, ratio, a: A });
+        }
+    }
+    out
+}
+
+/// The contrast cases: 1-D and 2-D at 1:[`CONTRAST`], at [`A`].
+pub fn contrast_cases() -> Vec<Case> {
+    [1, 2]
+        .map(|dim| Case {
+            dim,
+            ratio: CONTRAST,
+            a: A,
+        })
+        .to_vec()
+}
+
+/// The density ratio beyond the paper's of the contrast cases.
+pub const CONTRAST: f64 = 100.0;
+
+/// The variants of the contrast cases, each scheme as the paper ran it and the ingredients that
+/// matter at 1:2 and 1:10: Eq. 10 and grad-h SPH and CW03 with M4 (η = 1.2), Eq. 10 SPH with
+/// the Gaussian (η = 1.5), I02 with each V² at σ = √2 and the linear V² at σ = 1 (η = 1.5).
+/// The first is the reference of [`contrast_rows`].
+pub fn contrast_variants() -> Vec<Variant> {
+    let mut out = vec![
+        Variant::sph_form(Equation::Eq10, "m4", 1.2),
+        Variant::sph_form(Equation::GradH, "m4", 1.2),
+        Variant::sph_form(Equation::Cw03, "m4", 1.2),
+        Variant::sph_form(Equation::Eq10, "gaussian", PAPER_ETA),
+    ];
+    out.extend(paper_variants());
+    out.push(Variant::i02("linear", 1.0, PAPER_ETA));
+    out
+}
+
+/// Where each scheme stops working (reported): on each contrast case, the peak force of each of
+/// [`contrast_variants`] over that of Eq. 10 SPH with M4 at the same density ratio, beside the
+/// same ratio at 1:2 and 1:10 (from `entries`, where measured).
+pub fn contrast_rows(entries: &[Entry]) -> Vec<Row> {
+    let v = contrast_variants();
+    let reference = &v[0];
+    let ratio_at = |case: Case, w: &Variant| Some(peak_of(entries, case, w)? / peak_of(entries, case, reference)?);
+    let mut out = Vec::new();
+    for case in contrast_cases() {
+        for w in &v {
+            let lower: Vec<String> = [2.0, 10.0]
+                .iter()
+                .map(|&ratio| {
+                    let c = Case { ratio, ..case };
+                    match ratio_at(c, w) {
+                        Some(r) => format!("1:{ratio} {r:.3}"),
+                        None => format!("1:{ratio} -"),
+                    }
+                })
+                .collect();
+            let peak = peak_of(entries, case, w).unwrap_or(f64::NAN);
+            out.push(Row::new(
+                "ablation",
+                w.spec(),
+                format!(
+                    "{}-D 1:{}: spurious force over Eq. 10 SPH (M4, eta 1.2) at the same contrast \
+                     ({}); peak {peak:.3e} P0/(rho_l dx_l)",
+                    case.dim,
+                    case.ratio,
+                    lower.join(", ")
+                ),
+                format!("peak force ratio to Eq. 10 SPH (a={})", case.a),
+                ratio_at(case, w).unwrap_or(f64::NAN),
+                Cmp::Info,
+            ));
         }
     }
     out
@@ -761,13 +837,15 @@ pub fn write_outputs(entries: &[Entry], cases: &[Case], dir: &Path) -> Result<()
 /// given) and returns its rows.
 pub fn check(nx: usize, out: Option<&Path>) -> Result<Vec<Row>> {
     let cases = cases();
-    let entries = measure(&cases, &variants())?;
+    let mut entries = measure(&cases, &variants())?;
+    entries.extend(measure(&contrast_cases(), &contrast_variants())?);
     let damping = measure_damping(nx, &damping_variants())?;
     if let Some(dir) = out {
         write_outputs(&entries, &cases, dir)?;
         write_damping_csv(&damping, nx, dir)?;
     }
     let mut rows = rows(&entries, &cases);
+    rows.extend(contrast_rows(&entries));
     rows.extend(damping_rows(&damping, nx));
     Ok(rows)
 }
