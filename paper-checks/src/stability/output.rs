@@ -1,12 +1,14 @@
 //! The outputs of the stability check: `stability_chart.csv` (every spectrum of the chart),
 //! `stability_toro.csv` (every tube run), `stability_courant.csv` (every run of the Courant
 //! searches), `stability_pairing.csv` (the nonlinear pairing runs), `stability_sedov.csv` (the
-//! blast radius at each sample time) and `stability.png` (the pairing chart as a heat map
+//! blast radius at each sample time), `stability_runs.png` (those three and the lattice
+//! spectra) and `stability.png` (the pairing chart as a heat map
 //! and as curves against η).
 
 use std::path::Path;
 
-use super::spectrum::{KernelChoice, SpectrumScheme};
+use super::spectrum::{self, KernelChoice, Lattice, LatticeKind, SpectrumScheme};
+use super::{courant, pairing};
 use super::{Config, Results};
 use crate::error::{Error, Result};
 use crate::plot::{Cell, Figure, MapPanel, Panel, Series, Style};
@@ -231,5 +233,153 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
         }
     }
     files.push(write(dir, "stability_sedov.csv", &csv)?);
+    if !(results.courant.is_empty() && results.sedov.is_empty() && results.pairing.is_empty()) {
+        let path = dir.join("stability_runs.png");
+        crate::plot::render(&runs_figure(config, results), &path)?;
+        files.push(path.display().to_string());
+    }
     Ok(files)
 }
+
+fn line(label: &str, points: Vec<(f64, f64)>, style: Style, colour: usize) -> Series {
+    Series {
+        label: label.into(),
+        points,
+        style,
+        colour,
+    }
+}
+
+fn panel(title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>) -> Cell {
+    Cell::Chart(Panel {
+        title: title.into(),
+        x_label: x.into(),
+        y_label: y.into(),
+        log_x: false,
+        log_y,
+        x_range: None,
+        y_range: None,
+        series,
+        legend: true,
+    })
+}
+
+/// `stability_runs.png`: the Courant searches, the Sedov radii, the nonlinear pairing runs and
+/// the lattice-sum spectra of M4 and Wendland C4 at η = 1.35.
+fn runs_figure(config: &Config, results: &Results) -> Figure {
+    let mut courant: Vec<Series> = results
+        .courant
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter_map(|p| p.error.as_ref().ok().map(|e| (p.courant, e / s.reference)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            line(&format!("{} {}", s.spec, s.test.name()), pts, Style::LineMarkers, i)
+        })
+        .collect();
+    let c_hi = courant::SCAN[courant::SCAN.len() - 1];
+    courant.push(line(
+        "stability limit (x2)",
+        vec![(0.0, courant::GROWTH), (c_hi, courant::GROWTH)],
+        Style::Dashed,
+        0,
+    ));
+    let mut sedov: Vec<Series> = results
+        .sedov
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let pts = r
+                .samples
+                .iter()
+                .map(|s| (s.t, s.r_half / s.r_self_similar))
+                .collect();
+            line(&format!("{} n={}", r.spec, r.n), pts, Style::LineMarkers, i)
+        })
+        .collect();
+    if let Some(t) = results.sedov.first().map(|r| r.t_end) {
+        sedov.push(line("self-similar", vec![(0.0, 1.0), (t, 1.0)], Style::Dashed, 0));
+    }
+    let mut pairing: Vec<Series> = KernelChoice::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let pts = results
+                .pairing
+                .iter()
+                .filter(|r| r.cell.kernel == k)
+                .map(|r| (r.cell.eta, r.min_pair_end))
+                .collect();
+            line(k.name(), pts, Style::LineMarkers, i)
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    pairing.push(line(
+        "paired below",
+        vec![(1.0, pairing::PAIRED), (2.5, pairing::PAIRED)],
+        Style::Dashed,
+        0,
+    ));
+    let hex = Lattice::new(LatticeKind::Hexagonal, config.n).ok();
+    let spectra: Vec<Series> = [KernelChoice::M4, KernelChoice::WendlandC4]
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &k)| {
+            let lattice = hex?;
+            let sum = spectrum::lattice_sum(k, lattice, SPECTRUM_ETA);
+            let kn = std::f64::consts::PI;
+            let pts = lattice
+                .wavevectors()
+                .flat_map(|q| {
+                    let w = sum.omega2(&q);
+                    let scale = sum.p0 / sum.rho0 * kn * kn;
+                    w.map(|z| (q.norm() / kn, z.re / scale))
+                })
+                .collect();
+            Some(line(&format!("{} eta={SPECTRUM_ETA}", k.name()), pts, Style::Markers, i))
+        })
+        .collect();
+    Figure {
+        title: "Stability: Courant limits, Sedov blast, nonlinear pairing, lattice spectra".into(),
+        rows: 2,
+        cols: 2,
+        cell_px: (900, 560),
+        cells: vec![
+            panel(
+                "Courant search (force criterion off)",
+                "Courant number C",
+                "error / error at C = 0.1",
+                true,
+                courant,
+            ),
+            panel(
+                "2-D Sedov blast: front half-height radius",
+                "t",
+                "R / (xi0 (E t^2/rho0)^(1/4))",
+                false,
+                sedov,
+            ),
+            panel(
+                "Nonlinear pairing, standard SPH, t = 200 dx/c",
+                "eta = h / dx",
+                "min pair distance / d at the end",
+                false,
+                pairing,
+            ),
+            panel(
+                &format!("Lattice-sum spectrum, SPH Eq. 10, {0}x{0} hexagonal", config.n),
+                "|k| / k_N",
+                "w2 / (c2 kN2)",
+                false,
+                spectra,
+            ),
+        ],
+    }
+}
+
+/// η of the spectra of `stability_runs.png`: M4's deepest pairing mode of the chart.
+const SPECTRUM_ETA: f64 = 1.35;
