@@ -140,6 +140,7 @@ fn check_rows_pass_at_a_small_configuration() {
             "sph".parse().unwrap(),
             paper_checks::stability::courant::Test::Sod,
         )],
+        interface: None,
     };
     let dir = std::env::temp_dir().join("paper-checks-stability-test");
     let rows = stability::check(&config, Some(&dir)).unwrap();

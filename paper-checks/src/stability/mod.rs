@@ -45,6 +45,11 @@
 //! For the four families on Sod's tube and on the shear layer, by a scan and a bisection with
 //! the force criterion off; asserted: the default [`gsph::COURANT`] is stable.
 //!
+//! # The two-layer state of Fig. 2 ([`interface`])
+//!
+//! The Jacobian of the flat two-layer state, its modes, and whether the mode carrying the Fig. 2
+//! seed predicts the first zero crossing of the Fig. 2 amplitude (reported; it does not).
+//!
 //! # Strong shocks ([`shocks`])
 //!
 //! Toro's tests 1-5 for every scheme and solver, and the total-variation excess at the Sod shock
@@ -101,6 +106,8 @@ pub struct Config {
     pub sedov: Option<sedov::Config>,
     /// The Courant searches: scheme and test.
     pub courant: Vec<(SchemeSpec, courant::Test)>,
+    /// The spectrum of the flat two-layer state of Fig. 2 (none if `None`).
+    pub interface: Option<interface::Config>,
 }
 
 /// The four families at their defaults: `sph`, `cw03/exact`, `gsph1/exact/linear`,
@@ -146,6 +153,7 @@ impl Config {
                 .into_iter()
                 .flat_map(|t| families().into_iter().map(move |s| (s, t)))
                 .collect(),
+            interface: Some(interface::standard()),
         })
     }
 }
@@ -243,6 +251,7 @@ pub struct Results {
     pub pairing: Vec<pairing::PairingRun>,
     pub sedov: Vec<sedov::SedovRun>,
     pub courant: Vec<courant::Search>,
+    pub interface: Vec<interface::InterfaceMode>,
 }
 
 /// Runs the spectra and the tubes of `config`.
@@ -292,6 +301,10 @@ pub fn compute(config: &Config) -> Result<Results> {
         .iter()
         .map(|(s, t)| courant::search(s, *t))
         .collect::<Result<Vec<_>>>()?;
+    let interface = match &config.interface {
+        Some(c) => interface::compute(c)?,
+        None => Vec::new(),
+    };
     Ok(Results {
         chart,
         toro,
@@ -299,6 +312,7 @@ pub fn compute(config: &Config) -> Result<Results> {
         pairing,
         sedov,
         courant,
+        interface,
     })
 }
 
@@ -573,6 +587,9 @@ pub fn rows(config: &Config, results: &Results) -> Vec<Row> {
     }
     rows.extend(sedov::rows(&results.sedov));
     rows.extend(courant::rows(&results.courant));
+    if let Some(c) = &config.interface {
+        rows.extend(interface::rows(c, &results.interface));
+    }
     rows
 }
 

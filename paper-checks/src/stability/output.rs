@@ -233,6 +233,32 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
         }
     }
     files.push(write(dir, "stability_sedov.csv", &csv)?);
+    let mut csv = String::from(
+        "scheme,n,a_rest,omega2_mode,weight_mode,omega2_rayleigh,omega2_mean,min_omega2,unstable_weight,abs_weight,t0_mode,t0_stable,t0_linear,t0_measured,t0_measured_small\n",
+    );
+    for m in &results.interface {
+        csv.push_str(&format!(
+            "{},{},{:.4e},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
+            m.scheme.spec(),
+            m.n,
+            m.a_rest,
+            m.dominant.omega2,
+            m.dominant.weight,
+            m.omega2_rayleigh,
+            m.omega2_mean,
+            m.min_omega2,
+            m.unstable_weight,
+            m.abs_weight,
+            m.t0_mode,
+            m.t0_stable,
+            m.t0_linear,
+            m.t0_measured,
+            opt(m.t0_measured_small)
+        ));
+    }
+    if !results.interface.is_empty() {
+        files.push(write(dir, "stability_interface.csv", &csv)?);
+    }
     if !(results.courant.is_empty() && results.sedov.is_empty() && results.pairing.is_empty()) {
         let path = dir.join("stability_runs.png");
         crate::plot::render(&runs_figure(config, results), &path)?;
