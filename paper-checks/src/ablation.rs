@@ -239,7 +239,9 @@ pub fn contrast_variants() -> Vec<Variant> {
 pub fn contrast_rows(entries: &[Entry]) -> Vec<Row> {
     let v = contrast_variants();
     let reference = &v[0];
-    let ratio_at = |case: Case, w: &Variant| Some(peak_of(entries, case, w)? / peak_of(entries, case, reference)?);
+    let ratio_at = |case: Case, w: &Variant| {
+        Some(peak_of(entries, case, w)? / peak_of(entries, case, reference)?)
+    };
     let mut out = Vec::new();
     for case in contrast_cases() {
         for w in &v {

@@ -4,7 +4,9 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::Row;
-use crate::{ablation, fig1, fig2, fig3, fig5, fig6, fig7, khi_ablation, stability};
+use crate::{
+    ablation, fig1, fig2, fig3, fig5, fig6, fig7, khi_ablation, shear_ablation, stability,
+};
 
 /// Settings shared by the checks (from the command line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +62,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 10] = [
+pub static CHECKS: [Check; 11] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -131,6 +133,21 @@ pub static CHECKS: [Check; 10] = [
                 vec![s.khi_columns]
             };
             khi_ablation::check(&columns, out)
+        },
+        default: false,
+    },
+    Check {
+        name: "shear-ablation",
+        about: "the khi-ablation variants on the smooth shear layer at nx = 32 and 64 (or --nx\n\
+                alone) to t = 1.5: amplitude gain and growth rate against CPU time (not in the\n\
+                default run: 9 min on 2 cores)",
+        run: |s, out| {
+            let nxs = if s.nx == fig2::NX_DEFAULT {
+                shear_ablation::NXS.to_vec()
+            } else {
+                vec![s.nx]
+            };
+            shear_ablation::check(&nxs, out)
         },
         default: false,
     },

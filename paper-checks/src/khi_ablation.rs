@@ -74,7 +74,7 @@ impl Entry {
 
     /// CPU time per particle-step in µs.
     pub fn us_per_particle_step(&self) -> f64 {
-        1e6 * self.cpu_s() / (self.run.n as f64 * self.run.steps.max(1) as f64)
+        crate::record::us_per_particle_step(self.cpu_s(), self.run.n, self.run.steps)
     }
 
     /// The accuracy measure: |1 − rate/theory|.

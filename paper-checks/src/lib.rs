@@ -21,6 +21,7 @@ pub mod plot;
 pub mod record;
 pub mod render;
 pub mod report;
+pub mod shear_ablation;
 pub mod stability;
 pub mod variants;
 

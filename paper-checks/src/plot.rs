@@ -159,6 +159,28 @@ fn ensure_font() -> Result<()> {
         .map_err(Error::Plot)
 }
 
+/// A chart cell with linear x, no fixed ranges.
+pub fn chart(
+    title: impl Into<String>,
+    x_label: &str,
+    y_label: &str,
+    log_y: bool,
+    series: Vec<Series>,
+    legend: bool,
+) -> Cell {
+    Cell::Chart(Panel {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        log_x: false,
+        log_y,
+        x_range: None,
+        y_range: None,
+        series,
+        legend,
+    })
+}
+
 /// Lower-left Pareto front of `points` (minimise both x and y), sorted by increasing x (and so
 /// strictly decreasing y). Non-finite points are ignored; duplicates appear once.
 pub fn pareto_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {

@@ -63,6 +63,11 @@ pub struct Record {
     pub frames: Vec<Frame>,
 }
 
+/// CPU µs per particle-step of a run of `n` particles and `steps` steps that took `cpu_s`.
+pub fn us_per_particle_step(cpu_s: f64, n: usize, steps: u64) -> f64 {
+    1e6 * cpu_s / (n as f64 * steps.max(1) as f64)
+}
+
 /// The time unit of a run and its name in progress lines (e.g. τ_KH, `"tau_KH"`).
 #[derive(Clone, Copy, Debug)]
 pub struct Unit {

@@ -169,7 +169,11 @@ fn default_courant_is_stable_and_sph_has_a_limit_on_sod() {
             let beyond = s.points.iter().filter(|p| p.courant > s.c_max + 0.2);
             for p in beyond {
                 if let Ok(e) = p.error {
-                    assert!(e > 5.0 * GROWTH * s.reference, "{name} at C = {}: {e}", p.courant);
+                    assert!(
+                        e > 5.0 * GROWTH * s.reference,
+                        "{name} at C = {}: {e}",
+                        p.courant
+                    );
                 }
             }
         }

@@ -26,7 +26,14 @@ const ETAS: [Option<f64>; 6] = [
 
 /// Courant numbers of the tests, one beside each of [`ETAS`]: `None`, the default written out,
 /// and numbers whose shortest decimal form is short or long.
-const COURANTS: [Option<f64>; 6] = [None, Some(0.3), Some(0.15), None, Some(0.123456789), Some(1.0)];
+const COURANTS: [Option<f64>; 6] = [
+    None,
+    Some(0.3),
+    Some(0.15),
+    None,
+    Some(0.123456789),
+    Some(1.0),
+];
 
 /// Every spec that parses (every combination of family, kernel, solver, interpolant, limiter,
 /// σ, grad-h and Balsara, with the η values of [`ETAS`], each with its Courant number of

@@ -109,18 +109,20 @@ pub fn error_measure(
         Test::Shear => {
             let scene = shear_layer::<f64>(SHEAR_NX, spec.eta(2))?;
             let mut sim = spec.simulation(scene, config())?;
-            Ok(match sim.run_until(SHEAR_T, &mut |s| s.step() < MAX_STEPS) {
-                Err(e) => Err(format!("failed: {e}")),
-                Ok(_) if sim.time() < SHEAR_T * (1.0 - 1e-12) => Err(format!(
-                    "stopped after {MAX_STEPS} steps at t = {:.4e}",
-                    sim.time()
-                )),
-                Ok(_) => {
-                    let p = &sim.particles().p;
-                    let sq: f64 = p.iter().map(|p| (p / SHEAR_P0 - 1.0).powi(2)).sum();
-                    Ok((sq / p.len() as f64).sqrt())
-                }
-            })
+            Ok(
+                match sim.run_until(SHEAR_T, &mut |s| s.step() < MAX_STEPS) {
+                    Err(e) => Err(format!("failed: {e}")),
+                    Ok(_) if sim.time() < SHEAR_T * (1.0 - 1e-12) => Err(format!(
+                        "stopped after {MAX_STEPS} steps at t = {:.4e}",
+                        sim.time()
+                    )),
+                    Ok(_) => {
+                        let p = &sim.particles().p;
+                        let sq: f64 = p.iter().map(|p| (p / SHEAR_P0 - 1.0).powi(2)).sum();
+                        Ok((sq / p.len() as f64).sqrt())
+                    }
+                },
+            )
         }
     }
 }
@@ -252,7 +254,11 @@ pub fn rows(searches: &[Search]) -> Vec<Row> {
             CHECK,
             label,
             format!("the default Courant number {} is stable", gsph::COURANT),
-            format!("{} at C = {} over its value at C = {C_REF}", s.test.measure(), gsph::COURANT),
+            format!(
+                "{} at C = {} over its value at C = {C_REF}",
+                s.test.measure(),
+                gsph::COURANT
+            ),
             at_default,
             Cmp::Below(GROWTH),
         ));

@@ -8,8 +8,8 @@
 use std::path::Path;
 
 use super::spectrum::{self, KernelChoice, Lattice, LatticeKind, SpectrumScheme};
-use super::{courant, pairing};
 use super::{Config, Results};
+use super::{courant, pairing};
 use crate::error::{Error, Result};
 use crate::plot::{Cell, Figure, MapPanel, Panel, Series, Style};
 use crate::render::Map;
@@ -209,14 +209,16 @@ pub fn write_outputs(config: &Config, results: &Results, dir: &Path) -> Result<V
             r.mach_rms,
             r.steps,
             r.seconds,
-            r.error.as_deref().map(|e| format!("\"{}\"", e.replace('"', "'"))).unwrap_or_default()
+            r.error
+                .as_deref()
+                .map(|e| format!("\"{}\"", e.replace('"', "'")))
+                .unwrap_or_default()
         ));
     }
     files.push(write(dir, "stability_pairing.csv", &csv)?);
 
-    let mut csv = String::from(
-        "scheme,n,t,r_self_similar,r_half,r_peak,rho_max_over_4rho0,outcome\n",
-    );
+    let mut csv =
+        String::from("scheme,n,t,r_self_similar,r_half,r_peak,rho_max_over_4rho0,outcome\n");
     for r in &results.sedov {
         for smp in &r.samples {
             csv.push_str(&format!(
@@ -277,17 +279,7 @@ fn line(label: &str, points: Vec<(f64, f64)>, style: Style, colour: usize) -> Se
 }
 
 fn panel(title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>) -> Cell {
-    Cell::Chart(Panel {
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        log_x: false,
-        log_y,
-        x_range: None,
-        y_range: None,
-        series,
-        legend: true,
-    })
+    crate::plot::chart(title, x, y, log_y, series, true)
 }
 
 /// `stability_runs.png`: the Courant searches, the Sedov radii, the nonlinear pairing runs and
@@ -304,7 +296,12 @@ fn runs_figure(config: &Config, results: &Results) -> Figure {
                 .filter_map(|p| p.error.as_ref().ok().map(|e| (p.courant, e / s.reference)))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            line(&format!("{} {}", s.spec, s.test.name()), pts, Style::LineMarkers, i)
+            line(
+                &format!("{} {}", s.spec, s.test.name()),
+                pts,
+                Style::LineMarkers,
+                i,
+            )
         })
         .collect();
     let c_hi = courant::SCAN[courant::SCAN.len() - 1];
@@ -328,7 +325,12 @@ fn runs_figure(config: &Config, results: &Results) -> Figure {
         })
         .collect();
     if let Some(t) = results.sedov.first().map(|r| r.t_end) {
-        sedov.push(line("self-similar", vec![(0.0, 1.0), (t, 1.0)], Style::Dashed, 0));
+        sedov.push(line(
+            "self-similar",
+            vec![(0.0, 1.0), (t, 1.0)],
+            Style::Dashed,
+            0,
+        ));
     }
     let mut pairing: Vec<Series> = KernelChoice::ALL
         .iter()
@@ -366,7 +368,12 @@ fn runs_figure(config: &Config, results: &Results) -> Figure {
                     w.map(|z| (q.norm() / kn, z.re / scale))
                 })
                 .collect();
-            Some(line(&format!("{} eta={SPECTRUM_ETA}", k.name()), pts, Style::Markers, i))
+            Some(line(
+                &format!("{} eta={SPECTRUM_ETA}", k.name()),
+                pts,
+                Style::Markers,
+                i,
+            ))
         })
         .collect();
     Figure {
@@ -397,7 +404,10 @@ fn runs_figure(config: &Config, results: &Results) -> Figure {
                 pairing,
             ),
             panel(
-                &format!("Lattice-sum spectrum, SPH Eq. 10, {0}x{0} hexagonal", config.n),
+                &format!(
+                    "Lattice-sum spectrum, SPH Eq. 10, {0}x{0} hexagonal",
+                    config.n
+                ),
                 "|k| / k_N",
                 "w2 / (c2 kN2)",
                 false,

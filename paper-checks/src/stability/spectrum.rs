@@ -285,7 +285,11 @@ pub fn lattice_scene(
         return Err(Error::Usage(format!("stability lattice: η = {eta}")));
     }
     let domain = Domain::uniform(Vector2::zeros(), lattice.size(), Boundary::Periodic)?;
-    Ok((domain, IdealGas::new(GAMMA)?, at_rest(lattice.positions(), eta)?))
+    Ok((
+        domain,
+        IdealGas::new(GAMMA)?,
+        at_rest(lattice.positions(), eta)?,
+    ))
 }
 
 /// Particles at `x` at rest: unit masses, u = [`U0`], h = η.
