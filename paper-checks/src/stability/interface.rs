@@ -463,7 +463,7 @@ impl SeedExpansion {
     }
 
     /// Whether mode k is an oscillation: ω² real (to [`REAL_TOL`]) and positive.
-    fn stable(&self, k: usize) -> bool {
+    pub fn stable(&self, k: usize) -> bool {
         let z = self.omega2[k];
         z.re > 0.0 && z.im.abs() <= REAL_TOL * self.radius()
     }

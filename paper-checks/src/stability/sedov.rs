@@ -34,7 +34,7 @@
 //! # The scene ([`scene`])
 //!
 //! The periodic box [−½, ½]² filled with an n × n cell-centred lattice
-//! ([`gsph::scene::lattice`], spacing Δx = 1/n, mass ρ0 Δx² each, ρ0 = 1, h = η Δx with the
+//! ([`gsph::scene::lattice()`], spacing Δx = 1/n, mass ρ0 Δx² each, ρ0 = 1, h = η Δx with the
 //! scheme's η), gas at rest, γ = 5/3, ambient pressure [`P_AMBIENT`] = 10⁻⁵ ρ0 (in the units
 //! E = ρ0 = 1, i.e. c0 = 4 × 10⁻³ against a front speed Ṙ = R/(2t) ≈ 1.9 at t_end: Mach ≈ 470, and
 //! P_AMBIENT/(ρ0 Ṙ²) < 10⁻⁵ is the error of the strong-shock limit). The blast energy
