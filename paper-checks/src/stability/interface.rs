@@ -254,27 +254,8 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
         .fold(0.0, f64::max)
         / scale;
     let count = sim.particles().len();
-    let h0 = sim.particles().h.clone();
-    let mut j = Mat::<f64>::zeros(2 * count, 2 * count);
-    for col in 0..2 * count {
-        let (k, b) = (col / 2, col % 2);
-        let x0 = sim.particles().x[k][b];
-        let mut accel = |x: f64| -> Result<Vec<gsph::nalgebra::Vector2<f64>>> {
-            sim.particles_mut().x[k][b] = x;
-            // Every evaluation starts from the equilibrium's h (adaptive h re-converges).
-            sim.particles_mut().h.copy_from_slice(&h0);
-            sim.evaluate()?;
-            Ok(sim.derivatives().a.clone())
-        };
-        let plus = accel(x0 + step)?;
-        let minus = accel(x0 - step)?;
-        sim.particles_mut().x[k][b] = x0;
-        for (i, (ap, am)) in plus.iter().zip(&minus).enumerate() {
-            for a in 0..2 {
-                j[(2 * i + a, col)] = (ap[a] - am[a]) / (2.0 * step);
-            }
-        }
-    }
+    // Every evaluation starts from the equilibrium's h (adaptive h re-converges).
+    let j = super::spectrum::difference_jacobian(&mut sim, step)?;
     let mut asym = 0.0f64;
     let mut big = 0.0f64;
     for c in 0..2 * count {

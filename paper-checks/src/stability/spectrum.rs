@@ -342,13 +342,34 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
         .map(|a| a.norm())
         .fold(0.0, f64::max)
         / scale;
-    let count = lattice.len();
+    let j = difference_jacobian(&mut sim, step)?;
+    Ok(Jacobian {
+        lattice,
+        eta,
+        j,
+        rho,
+        p,
+        a_rest,
+    })
+}
+
+/// ∂a_(i,a)/∂x_(j,b) of `sim` at its current positions (row 2i + a, column 2j + b), by central
+/// differences with step `step`: J e_(j,b) = [a(x + δ e_(j,b)) − a(x − δ e_(j,b))] / (2δ). Every
+/// evaluation starts from the smoothing lengths the particles have on entry (a fixed-h scheme
+/// keeps them; an adaptive one re-converges from them); the positions and h are restored.
+pub fn difference_jacobian<S: ForceScheme<f64, 2>>(
+    sim: &mut Simulation<f64, 2, S>,
+    step: f64,
+) -> Result<Mat<f64>> {
+    let count = sim.particles().len();
+    let h0 = sim.particles().h.clone();
     let mut j = Mat::<f64>::zeros(2 * count, 2 * count);
     for col in 0..2 * count {
         let (k, b) = (col / 2, col % 2);
         let x0 = sim.particles().x[k][b];
         let mut accel = |x: f64| -> Result<Vec<Vector2<f64>>> {
             sim.particles_mut().x[k][b] = x;
+            sim.particles_mut().h.copy_from_slice(&h0);
             sim.evaluate()?;
             Ok(sim.derivatives().a.clone())
         };
@@ -361,14 +382,8 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
             }
         }
     }
-    Ok(Jacobian {
-        lattice,
-        eta,
-        j,
-        rho,
-        p,
-        a_rest,
-    })
+    sim.particles_mut().h.copy_from_slice(&h0);
+    Ok(j)
 }
 
 /// The Jacobian of `scheme` at η on the `n × n` lattice, fixed h.
