@@ -99,7 +99,7 @@ pub fn error_measure(
     let spec = spec.with_courant(Some(courant));
     match test {
         Test::Sod => {
-            let (run, _) = shocks::run_tube_with(&spec, 1, SOD_N, SOD_T, config())?;
+            let run = shocks::run_tube_with(&spec, 1, SOD_N, SOD_T, config())?;
             Ok(run
                 .outcome
                 .metrics()

@@ -70,6 +70,7 @@ use gsph::riemann::Exact;
 use gsph::scene::{Damping, Scene};
 use gsph::{ForceScheme, Gsph, Order, RunConfig, Simulation, StandardSph};
 
+use super::spectrum;
 use crate::error::{Error, Result};
 use crate::report::{Cmp, Row};
 
@@ -240,36 +241,14 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
     step: f64,
     scale: f64,
 ) -> Result<InterfaceJacobian> {
-    let config = RunConfig {
-        sort_every: 0,
-        ..RunConfig::default()
-    };
-    let mut sim = Simulation::new(scheme, scene.domain, scene.eos, scene.particles, config)?;
-    sim.evaluate()?;
-    let a_rest = sim
-        .derivatives()
-        .a
-        .iter()
-        .map(|a| a.norm())
-        .fold(0.0, f64::max)
-        / scale;
-    let count = sim.particles().len();
+    let (mut sim, a_max) =
+        spectrum::evaluated_at_rest(scheme, scene.domain, scene.eos, scene.particles)?;
     // Every evaluation starts from the equilibrium's h (adaptive h re-converges).
-    let j = super::spectrum::difference_jacobian(&mut sim, step)?;
-    let mut asym = 0.0f64;
-    let mut big = 0.0f64;
-    for c in 0..2 * count {
-        for r in 0..2 * count {
-            big = big.max(j[(r, c)].abs());
-            if r < c {
-                asym = asym.max((j[(r, c)] - j[(c, r)]).abs());
-            }
-        }
-    }
+    let j = spectrum::difference_jacobian(&mut sim, step)?;
     Ok(InterfaceJacobian {
+        asymmetry: spectrum::asymmetry(&j),
         j,
-        a_rest,
-        asymmetry: asym / big.max(f64::MIN_POSITIVE),
+        a_rest: a_max / scale,
     })
 }
 

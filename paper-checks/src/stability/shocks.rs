@@ -200,17 +200,17 @@ pub fn metrics(tube: &ShockTube, particles: &gsph::Particles<f64, 1>, t: f64) ->
 
 /// Runs `spec` on Toro's test `k` with `n` particles to `t_end`.
 pub fn run_tube(spec: &SchemeSpec, k: usize, n: usize, t_end: f64) -> Result<ShockRun> {
-    run_tube_with(spec, k, n, t_end, RunConfig::default()).map(|(run, _)| run)
+    run_tube_with(spec, k, n, t_end, RunConfig::default())
 }
 
-/// [`run_tube`] with the run parameters `config`; also returns the final particle positions.
+/// [`run_tube`] with the run parameters `config`.
 pub fn run_tube_with(
     spec: &SchemeSpec,
     k: usize,
     n: usize,
     t_end: f64,
     config: RunConfig,
-) -> Result<(ShockRun, Vec<f64>)> {
+) -> Result<ShockRun> {
     let tube = toro_tube(k)?;
     let scene = tube.scene::<f64, 1>(n, spec.eta(1))?;
     let mut sim = spec.simulation(scene, config)?;
@@ -219,14 +219,12 @@ pub fn run_tube_with(
         Ok(_) if sim.time() < t_end * (1.0 - 1e-12) => Outcome::StepCap { t: sim.time() },
         Ok(_) => Outcome::Completed(metrics(&tube, sim.particles(), t_end)),
     };
-    let x = sim.particles().x.iter().map(|x| x[0]).collect();
-    let run = ShockRun {
+    Ok(ShockRun {
         spec: spec.to_string(),
         test: k,
         t_end,
         outcome,
-    };
-    Ok((run, x))
+    })
 }
 
 /// Every scheme and solver: `sph`, then `cw03`, `gsph1` and `gsph2` (linear interpolant,

@@ -327,21 +327,9 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
     step: f64,
 ) -> Result<Jacobian> {
     let (domain, eos, particles) = lattice_scene(lattice, eta)?;
-    let config = RunConfig {
-        sort_every: 0,
-        ..RunConfig::default()
-    };
-    let mut sim = Simulation::new(scheme, domain, eos, particles, config)?;
-    sim.evaluate()?;
+    let (mut sim, a_max) = evaluated_at_rest(scheme, domain, eos, particles)?;
     let (rho, p) = (sim.particles().rho[0], sim.particles().p[0]);
-    let scale = p / rho;
-    let a_rest = sim
-        .derivatives()
-        .a
-        .iter()
-        .map(|a| a.norm())
-        .fold(0.0, f64::max)
-        / scale;
+    let a_rest = a_max / (p / rho);
     let j = difference_jacobian(&mut sim, step)?;
     Ok(Jacobian {
         lattice,
@@ -351,6 +339,40 @@ pub fn jacobian<S: ForceScheme<f64, 2>>(
         p,
         a_rest,
     })
+}
+
+/// A simulation of `scheme` on the state at rest (no reordering of the particles, so rows and
+/// columns of a Jacobian follow the particles' indices), evaluated once, and max_i |a_i| there.
+pub fn evaluated_at_rest<S: ForceScheme<f64, 2>>(
+    scheme: S,
+    domain: Domain<f64, 2>,
+    eos: IdealGas<f64>,
+    particles: Particles<f64, 2>,
+) -> Result<(Simulation<f64, 2, S>, f64)> {
+    let config = RunConfig {
+        sort_every: 0,
+        ..RunConfig::default()
+    };
+    let mut sim = Simulation::new(scheme, domain, eos, particles, config)?;
+    sim.evaluate()?;
+    let a_max = sim
+        .derivatives()
+        .a
+        .iter()
+        .map(|a| a.norm())
+        .fold(0.0, f64::max);
+    Ok((sim, a_max))
+}
+
+/// max_{r<c} |J_rc − J_cr| over max |J_rc|: 0 for a symmetric matrix.
+pub fn asymmetry(j: &Mat<f64>) -> f64 {
+    let mut asym = 0.0f64;
+    for c in 0..j.ncols() {
+        for r in 0..c {
+            asym = asym.max((j[(r, c)] - j[(c, r)]).abs());
+        }
+    }
+    asym / max_abs(j).max(f64::MIN_POSITIVE)
 }
 
 /// ∂a_(i,a)/∂x_(j,b) of `sim` at its current positions (row 2i + a, column 2j + b), by central
@@ -463,13 +485,7 @@ fn sort_by_re(v: &mut [c64]) {
 pub fn spectrum(jac: &Jacobian) -> Result<Spectrum> {
     let j = &jac.j;
     let size = j.nrows();
-    let mut asym = 0.0f64;
-    for c in 0..size {
-        for r in 0..c {
-            asym = asym.max((j[(r, c)] - j[(c, r)]).abs());
-        }
-    }
-    let asymmetry = asym / max_abs(j).max(f64::MIN_POSITIVE);
+    let asymmetry = asymmetry(j);
     let symmetric = asymmetry <= SYMMETRY_TOL;
     let mut omega2: Vec<c64> = if symmetric {
         let sym = Mat::<f64>::from_fn(size, size, |r, c| 0.5 * (j[(r, c)] + j[(c, r)]));
