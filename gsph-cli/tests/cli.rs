@@ -957,7 +957,7 @@ fn fig1_and_fig2_scenes_run_with_their_stated_states() {
     let (layer, interior) = step(2.0, 17);
     fig_scene::<2>(SceneName::Step1to2, "gsph2", 17, layer, interior, &[0, 1]);
 
-    let lay = Damping::layout(16);
+    let lay = Damping::cin10().layout(16);
     let upper = lay.a * lay.b;
     fig_scene::<2>(
         SceneName::Damping,
@@ -967,7 +967,7 @@ fn fig1_and_fig2_scenes_run_with_their_stated_states() {
             if (s["tag"][i] as usize) < upper {
                 Damping::RHO_UPPER
             } else {
-                Damping::RHO_LOWER
+                Damping::cin10().rho_lower()
             }
         },
         // Beyond the density support (3 h) of the other layer; the mirror walls continue the

@@ -17,6 +17,8 @@ pub struct Settings {
     pub khi_columns: usize,
     /// Blob resolution (Fig. 7): particles of the glass tile.
     pub glass_n: usize,
+    /// The paper's resolution and the costly extensions (`--full`): Fig. 2 at 1:100.
+    pub full: bool,
 }
 
 impl Default for Settings {
@@ -25,6 +27,7 @@ impl Default for Settings {
             nx: fig2::NX_DEFAULT,
             khi_columns: fig3::COLUMNS,
             glass_n: fig7::GLASS_N,
+            full: false,
         }
     }
 }
@@ -45,6 +48,7 @@ impl Settings {
         Self {
             khi_columns: fig3::FULL_COLUMNS,
             glass_n: fig7::FULL_GLASS_N,
+            full: true,
             ..Self::default()
         }
     }
@@ -62,7 +66,7 @@ pub struct Check {
 }
 
 /// Every check, in the order the binary runs them.
-pub static CHECKS: [Check; 11] = [
+pub static CHECKS: [Check; 12] = [
     Check {
         name: "fig1",
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
@@ -74,6 +78,13 @@ pub static CHECKS: [Check; 11] = [
         name: "fig2",
         about: "perturbation damping test of section 3.2 to 4 t_sc",
         run: |s, out| fig2::check(s.nx, out),
+        default: true,
+    },
+    Check {
+        name: "fig2-contrast",
+        about: "the fig2 damping test between layers 1:10 (I02 GSPH's claim, its\n\
+                convergence with resolution; every scheme at 1:2/1:10, with --full 1:100)",
+        run: |s, out| fig2::contrast::check(s.full, out),
         default: true,
     },
     Check {

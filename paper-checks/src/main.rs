@@ -48,7 +48,7 @@ Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
   --quick            the KHI at {quick_c} columns and the blob at a glass of {quick_g}
                      (minutes; claims that need resolution may fail)
   --full             the paper's N = 1e5: the KHI at {full_c} columns, the blob at a
-                     glass of {full_g} (hours)
+                     glass of {full_g}, and fig2-contrast at 1:100 too (hours)
   --study            instead of the checks, the KHI resolution study: I02 GSPH on the
                      1:2 scene at {study} columns to 1 tau_KH
   --json             print the rows as a JSON array instead of a table

@@ -5,7 +5,7 @@
 //! default: `cargo test --release -p paper-checks --test fig2 -- --ignored fig2_large`.
 //! Set `PAPER_CHECKS_OUT=<dir>` to also write the CSV and PNG files.
 
-use paper_checks::fig2::{self, DampingRun, Equilibrium, NX_DEFAULT, NX_LARGE};
+use paper_checks::fig2::{self, DampingRun, Equilibrium, NX_DEFAULT, NX_LARGE, contrast};
 use paper_checks::report::{assert_all, table};
 use paper_checks::variants::SPH_EQ10;
 
@@ -107,7 +107,33 @@ fn scene_matches_section_3_2() {
         assert!(fig2::displacement(x, l, true).1.abs() < 1e-15);
         assert!(fig2::displacement(x, -l, false).1.abs() < 1e-15);
     }
-    let lay = gsph::scene::Damping::layout(40);
+    let lay = gsph::scene::Damping::cin10().layout(40);
     assert_eq!(lay.c * lay.d, 2 * lay.a * lay.b);
     assert_eq!(lay.len(), 2520);
+}
+
+/// The asserted 1:10 rows of `--check fig2-contrast` for first-order I02 GSPH at the default
+/// resolution (N = 8800, about a minute in release): the perturbation kept at 2.7 and 4 t_sc
+/// with the thresholds of 1:2, never inverted.
+#[test]
+fn fig2_contrast_1to10_gsph1_keeps_the_interface() {
+    let c = contrast::run(10, NX_DEFAULT, &["gsph1/exact/linear"]).expect("fig2 1:10 runs");
+    let rows = contrast::rows(&[c]);
+    eprintln!("{}", table(&rows));
+    assert!(rows.iter().any(|r| r.asserted()));
+    assert_all(&rows);
+}
+
+/// Every run of `--check fig2-contrast --full` (1:2, 1:10, 1:100; about half an hour in
+/// release).
+#[test]
+#[ignore = "large: cargo test --release -p paper-checks --test fig2 -- --ignored contrast_all"]
+fn fig2_contrast_all() {
+    let runs = contrast::run_all(true).expect("fig2 contrast runs");
+    if let Some(dir) = std::env::var_os("PAPER_CHECKS_OUT") {
+        contrast::write_outputs(&runs, std::path::Path::new(&dir)).unwrap();
+    }
+    let rows = contrast::rows(&runs);
+    eprintln!("{}", table(&rows));
+    assert_all(&rows);
 }

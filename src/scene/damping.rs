@@ -3,7 +3,8 @@
 //! standard SPH's spurious force at the density step damps and I02 GSPH keeps.
 //!
 //! Box [−L, L]² with L = π/2, periodic in x, mirror walls at y = ±L. Upper layer y > 0:
-//! ρ_u = 1; lower layer y < 0: ρ_l = 2; equal masses. Both layers are cell-centred lattices
+//! ρ_u = 1; lower layer y < 0: ρ_l = χ ρ_u (χ = 2 in the paper; any integer χ ≥ 1 here, for
+//! the same test at higher contrast); equal masses. Both layers are cell-centred lattices
 //! filling their half of the box exactly ([`TwoLayer`]), near-isotropic ([`Damping::layout`]).
 //! Uniform pressure with upper sound speed c_u = 1: P = ρ_u c_u²/γ (γ = 5/3); u = P/((γ − 1) ρ)
 //! from the layer densities. The lattice positions are displaced by their Eq. 19 (upper layer)
@@ -25,7 +26,7 @@ use super::Scene;
 use super::two_layer::{Rows, TwoLayer};
 use crate::domain::{Boundary, Domain};
 use crate::eos::IdealGas;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::particles::{ParticleInit, Particles};
 use crate::real::Real;
 
@@ -37,6 +38,8 @@ pub struct Damping {
     /// The wavenumber κ of Eqs. 19–20 (a whole number of waves fits the period π when κ is an
     /// even integer).
     pub kappa: f64,
+    /// The density ratio χ = ρ_l/ρ_u of the layers (2 in the paper).
+    pub chi: usize,
 }
 
 impl Damping {
@@ -44,18 +47,28 @@ impl Damping {
     pub const L: f64 = FRAC_PI_2;
     /// γ of the gas.
     pub const GAMMA: f64 = 5.0 / 3.0;
-    /// The densities of the upper and the lower layer.
+    /// The density of the upper layer.
     pub const RHO_UPPER: f64 = 1.0;
-    pub const RHO_LOWER: f64 = 2.0;
     /// The sound crossing time L / c_u of the upper layer (c_u = 1).
     pub const T_SC: f64 = FRAC_PI_2;
 
-    /// Their §3.2 perturbation: A = 0.01π, κ = 2.
+    /// Their §3.2 set-up: A = 0.01π, κ = 2, χ = 2.
     pub const fn cin10() -> Self {
         Self {
             amplitude: 0.01 * PI,
             kappa: 2.0,
+            chi: 2,
         }
+    }
+
+    /// The same perturbation between layers of density ratio `chi`.
+    pub const fn with_chi(self, chi: usize) -> Self {
+        Self { chi, ..self }
+    }
+
+    /// The density of the lower layer, χ ρ_u.
+    pub fn rho_lower(&self) -> f64 {
+        self.chi as f64 * Self::RHO_UPPER
     }
 
     /// The uniform pressure ρ_u c_u²/γ.
@@ -64,10 +77,10 @@ impl Damping {
     }
 
     /// The lattices for `nx` upper columns (4 if fewer): the most isotropic pair of aligned
-    /// lattices of equal particle mass in the 2L × L layers ([`TwoLayer::isotropic`] with χ = 2);
-    /// nx = 40 gives 40 × 21 above and 56 × 30 below, N = 2520.
-    pub fn layout(nx: usize) -> TwoLayer {
-        TwoLayer::isotropic(nx.max(4), 2.0 * Self::L, Self::L, 2, Rows::Aligned)
+    /// lattices of equal particle mass in the 2L × L layers ([`TwoLayer::isotropic`]); at
+    /// χ = 2, nx = 40 gives 40 × 21 above and 56 × 30 below, N = 2520.
+    pub fn layout(&self, nx: usize) -> TwoLayer {
+        TwoLayer::isotropic(nx.max(4), 2.0 * Self::L, Self::L, self.chi, Rows::Aligned)
     }
 
     /// The displacement (ξ_x, ξ_y) of Eq. 19 (`upper`, y > 0) or Eq. 20 (lower) at the lattice
@@ -88,9 +101,17 @@ impl Damping {
     /// The scene at `nx` upper columns in precision `T`: the lattices of [`Damping::layout`]
     /// ([`TwoLayer::positions`], upper layer first) displaced by Eqs. 19–20, at rest, with
     /// u = P/((γ − 1) ρ) and h = η √(m/ρ) from the layer densities ρ (computed in f64), and the
-    /// tag of each particle its index in that order.
+    /// tag of each particle its index in that order. A density ratio χ = 0 is an
+    /// [`Error::InvalidParameter`].
     pub fn scene<T: Real>(&self, nx: usize, eta: f64) -> Result<Scene<T, 2>> {
-        let lay = Self::layout(nx);
+        if self.chi == 0 {
+            return Err(Error::InvalidParameter {
+                name: "chi",
+                value: 0.0,
+                reason: "the density ratio of the layers must be at least 1",
+            });
+        }
+        let lay = self.layout(nx);
         let l = Self::L;
         let m = lay.mass(Self::RHO_UPPER, PI, l);
         let p0 = Self::pressure();
@@ -101,7 +122,7 @@ impl Damping {
             rho.push(if upper {
                 Self::RHO_UPPER
             } else {
-                Self::RHO_LOWER
+                self.rho_lower()
             });
         }
         let n = x.len();

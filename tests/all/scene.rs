@@ -251,27 +251,38 @@ fn damping_scene_has_the_stated_layers() {
         assert!(d.displacement(x, l, true).1.abs() < 1e-15);
         assert!(d.displacement(x, -l, false).1.abs() < 1e-15);
     }
-    let lay = Damping::layout(40);
+    let lay = d.layout(40);
     assert_eq!((lay.a, lay.b, lay.c, lay.d), (40, 21, 56, 30));
-    let scene = d.scene::<f64>(40, 1.5).unwrap();
-    let p = &scene.particles;
-    assert_eq!(p.len(), 2520);
-    let box_mass = (Damping::RHO_UPPER + Damping::RHO_LOWER) * (2.0 * l) * l;
-    let mass: f64 = p.m.iter().sum();
-    assert!((mass / box_mass - 1.0).abs() < 1e-12);
-    let upper = lay.a * lay.b;
-    for i in 0..p.len() {
-        assert_eq!(p.tag[i] as usize, i);
-        let rho = if i < upper {
-            Damping::RHO_UPPER
-        } else {
-            Damping::RHO_LOWER
-        };
-        let pressure = scene.eos.pressure(rho, p.u[i]);
-        assert!((pressure * Damping::GAMMA - 1.0).abs() < 1e-15);
-        // Inside the walls.
-        assert!(p.x[i][1].abs() <= l);
+    assert_eq!(d.scene::<f64>(40, 1.5).unwrap().particles.len(), 2520);
+    // The same layers at higher contrast: the lower lattice holds χ times the upper count.
+    for chi in [2, 10, 100] {
+        let d = Damping::cin10().with_chi(chi);
+        let lay = d.layout(16);
+        assert_eq!(lay.c * lay.d, chi * lay.a * lay.b);
+        let scene = d.scene::<f64>(16, 1.5).unwrap();
+        let p = &scene.particles;
+        let box_mass = (Damping::RHO_UPPER + d.rho_lower()) * (2.0 * l) * l;
+        let mass: f64 = p.m.iter().sum();
+        assert!((mass / box_mass - 1.0).abs() < 1e-12, "chi {chi}");
+        let upper = lay.a * lay.b;
+        for i in 0..p.len() {
+            assert_eq!(p.tag[i] as usize, i);
+            let rho = if i < upper {
+                Damping::RHO_UPPER
+            } else {
+                d.rho_lower()
+            };
+            let pressure = scene.eos.pressure(rho, p.u[i]);
+            assert!((pressure * Damping::GAMMA - 1.0).abs() < 1e-14, "chi {chi}");
+            // Inside the walls.
+            assert!(p.x[i][1].abs() <= l);
+        }
     }
+    assert!(matches!(
+        Damping::cin10().with_chi(0).scene::<f64>(16, 1.5),
+        Err(gsph::Error::InvalidParameter { name: "chi", .. })
+    ));
+    let scene = d.scene::<f64>(40, 1.5).unwrap();
     assert_eq!(
         scene.domain.boundary(),
         [Boundary::Periodic, Boundary::Mirror]

@@ -65,7 +65,8 @@
 //!
 //! [`scene`] builds the layers and runs a scheme to 4 t_sc, [`analysis`] holds the measured
 //! amplitude and kinetic energy ([`DampingRun`]), [`rows`](mod@rows) states the claims with
-//! their thresholds, and [`output`] writes the CSV and PNG files.
+//! their thresholds, and [`output`] writes the CSV and PNG files. [`contrast`] runs the same
+//! test at 1:10 and 1:100 (`--check fig2-contrast`).
 
 use std::path::Path;
 
@@ -74,6 +75,7 @@ use crate::report::Row;
 use crate::variants::{CW03_GAUSS, SPH_EQ10};
 
 pub mod analysis;
+pub mod contrast;
 pub mod output;
 pub mod rows;
 pub mod scene;
@@ -83,7 +85,7 @@ pub use output::write_outputs;
 pub use rows::rows;
 pub use scene::{
     Layout, SchemeRun, displacement, run_all, run_damping, run_damping_f32, run_damping_full,
-    run_named,
+    run_named, run_named_at,
 };
 
 /// The scene of §3.2 ([`gsph::scene::damping`]).

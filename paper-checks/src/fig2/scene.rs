@@ -1,4 +1,4 @@
-//! The scene of Fig. 2 (§3.2: two layers 1:2 on near-isotropic lattices, displaced by
+//! The scene of Fig. 2 (§3.2: two layers 1:2, or 1:χ, on near-isotropic lattices, displaced by
 //! Eqs. 19–20, between mirror walls) and its run to 4 t_sc; the only place of the figure that
 //! names schemes.
 
@@ -13,7 +13,7 @@ use super::analysis::{DampingRun, Meta, Snapshot, amplitude, kinetic, row_means}
 use super::{DAMPING, Equilibrium, GAMMA, SCHEMES, SNAPSHOTS, T_SC};
 use crate::error::{Error, Result};
 
-/// The two lattices: upper a columns × b rows, lower c columns × d rows, c d = 2 a b
+/// The two lattices: upper a columns × b rows, lower c columns × d rows, c d = χ a b
 /// ([`Damping::layout`]).
 pub type Layout = TwoLayer;
 
@@ -121,14 +121,15 @@ fn drive<T: Real>(
     Ok((run, shots))
 }
 
-/// Runs the damping test with `spec` at `nx` upper columns to `t_end_over_tsc`, taking
-/// snapshots at `snap_times` (t_sc), with the given equilibrium.
+/// Runs the damping test with `spec` on the set-up `scene` at `nx` upper columns to
+/// `t_end_over_tsc`, taking snapshots at `snap_times` (t_sc), with the given equilibrium.
 #[allow(
     clippy::neg_cmp_op_on_partial_ord,
     reason = "`!(t > 0)` is true for NaN, which must be refused"
 )]
 pub fn run_damping_full<T: Real>(
     spec: &SchemeSpec,
+    scene: &Damping,
     nx: usize,
     t_end_over_tsc: f64,
     snap_times: &[f64],
@@ -139,23 +140,25 @@ pub fn run_damping_full<T: Real>(
             "t_end must be positive, got {t_end_over_tsc}"
         )));
     }
-    let layout = Damping::layout(nx);
+    let layout = scene.layout(nx);
     let meta = meta(&layout);
     // Each layer fills its half of the box (height π/2) with cell-centred rows.
     let half = std::f64::consts::FRAC_PI_2;
     let spacing = [half / layout.b as f64, half / layout.d as f64];
-    let mut sim = spec.simulation(DAMPING.scene::<T>(nx, spec.eta(2))?, RunConfig::default())?;
+    let mut sim = spec.simulation(scene.scene::<T>(nx, spec.eta(2))?, RunConfig::default())?;
     drive(sim.as_mut(), &meta, spacing, t_end_over_tsc, snap_times, eq)
 }
 
 /// The damping test in f64 (for speed–accuracy charts): ratio and kinetic energy over time.
 pub fn run_damping(spec: &SchemeSpec, nx: usize, t_end_over_tsc: f64) -> Result<DampingRun> {
-    run_damping_full::<f64>(spec, nx, t_end_over_tsc, &[], Equilibrium::Layer).map(|r| r.0)
+    run_damping_full::<f64>(spec, &DAMPING, nx, t_end_over_tsc, &[], Equilibrium::Layer)
+        .map(|r| r.0)
 }
 
 /// The damping test in f32.
 pub fn run_damping_f32(spec: &SchemeSpec, nx: usize, t_end_over_tsc: f64) -> Result<DampingRun> {
-    run_damping_full::<f32>(spec, nx, t_end_over_tsc, &[], Equilibrium::Layer).map(|r| r.0)
+    run_damping_full::<f32>(spec, &DAMPING, nx, t_end_over_tsc, &[], Equilibrium::Layer)
+        .map(|r| r.0)
 }
 
 /// One scheme's run with its snapshots.
@@ -168,8 +171,13 @@ pub struct SchemeRun {
 
 /// Runs the named scheme (a spec or a variant of [`crate::variants`]) to 4 t_sc at `nx`.
 pub fn run_named(name: &str, nx: usize, eq: Equilibrium) -> Result<SchemeRun> {
-    let (run, snapshots) =
-        run_damping_full::<f64>(&crate::variants::parse(name)?, nx, 4.0, &SNAPSHOTS, eq)?;
+    run_named_at(name, &DAMPING, nx, eq)
+}
+
+/// [`run_named`] on the given set-up (e.g. [`DAMPING`] at another density ratio).
+pub fn run_named_at(name: &str, scene: &Damping, nx: usize, eq: Equilibrium) -> Result<SchemeRun> {
+    let spec = crate::variants::parse(name)?;
+    let (run, snapshots) = run_damping_full::<f64>(&spec, scene, nx, 4.0, &SNAPSHOTS, eq)?;
     Ok(SchemeRun {
         label: crate::fig1::scene::label(name)?,
         run,

@@ -209,7 +209,7 @@ pub fn seed(nx: usize, eta: f64) -> Result<Vec<f64>> {
 /// The linearised Fig. 2 amplitude g (2N entries): δA = g·δx, A as [`crate::fig2`] measures
 /// it (the cos κx coefficient of the two rows next to y = 0, averaged).
 pub fn amplitude_functional(nx: usize) -> Vec<f64> {
-    let lay = Damping::layout(nx);
+    let lay = Damping::cin10().layout(nx);
     let flat = lay.positions(-Damping::L, PI, Damping::L);
     let kappa = Damping::cin10().kappa;
     let mut g = vec![0.0; 2 * flat.len()];
@@ -259,7 +259,7 @@ pub fn scheme_jacobian(
     h: HChoice,
 ) -> Result<InterfaceJacobian> {
     let eta = scheme.eta()?;
-    let lay = Damping::layout(nx);
+    let lay = Damping::cin10().layout(nx);
     let dy = Damping::L / lay.b as f64;
     // P/(ρ_u Δy_u), the unit of the residual force.
     let scale = Damping::pressure() / (Damping::RHO_UPPER * dy);
@@ -545,7 +545,7 @@ pub fn measured_curve(
 ) -> Result<Vec<(f64, f64)>> {
     let spec = crate::variants::parse(spec)?;
     let sc = scene(nx, spec.eta(2), amplitude)?;
-    let lay = Damping::layout(nx);
+    let lay = Damping::cin10().layout(nx);
     let kappa = Damping::cin10().kappa;
     let rows = [(0u32, lay.a as u32), ((lay.a * lay.b) as u32, lay.c as u32)];
     let amp = |p: &gsph::Particles<f64, 2>| -> f64 {
