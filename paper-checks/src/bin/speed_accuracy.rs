@@ -196,12 +196,7 @@ fn run_damping(variant: &Variant, nx: usize, pool: &rayon::ThreadPool) -> Result
         // CPU time of the whole call (setup included; the wall time is the run's own).
         let cpu = cpu_since(before);
         let ratio = run.ratio_at(DAMPING_T_END);
-        let series: Vec<(f64, f64)> = run
-            .times
-            .iter()
-            .copied()
-            .zip(run.ratio.iter().copied())
-            .collect();
+        let series = run.ratio_curve();
         Ok(Outcome {
             n: run.n,
             steps: run.steps,

@@ -93,6 +93,14 @@ impl DampingRun {
     pub fn gap_at(&self, t: f64) -> f64 {
         self.at(&self.gap, t)
     }
+    /// The ratio against time, (t/t_sc, ratio) per sample.
+    pub fn ratio_curve(&self) -> Vec<(f64, f64)> {
+        self.times
+            .iter()
+            .copied()
+            .zip(self.ratio.iter().copied())
+            .collect()
+    }
     /// Smallest ratio of the run.
     pub fn min_ratio(&self) -> f64 {
         self.ratio.iter().copied().fold(f64::INFINITY, f64::min)

@@ -215,13 +215,7 @@ pub fn write_outputs(runs: &[ContrastRun], dir: &Path) -> Result<Vec<String>> {
                 .iter()
                 .map(|r| Series {
                     label: r.label.clone(),
-                    points: r
-                        .run
-                        .times
-                        .iter()
-                        .copied()
-                        .zip(r.run.ratio.iter().copied())
-                        .collect(),
+                    points: r.run.ratio_curve(),
                     style: Style::Line,
                     colour: SCHEMES.iter().position(|s| *s == r.label).unwrap_or(5),
                 })

@@ -54,13 +54,7 @@ pub fn write_outputs(runs: &[SchemeRun], dir: &Path, suffix: &str) -> Result<Vec
             })
             .collect()
     };
-    let mut ratio_series = series(&|d| {
-        d.times
-            .iter()
-            .copied()
-            .zip(d.ratio.iter().copied())
-            .collect()
-    });
+    let mut ratio_series = series(&DampingRun::ratio_curve);
     ratio_series.push(Series {
         label: String::new(),
         points: vec![(0.0, 0.0), (4.0, 0.0)],
