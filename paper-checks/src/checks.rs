@@ -17,8 +17,11 @@ pub struct Settings {
     pub khi_columns: usize,
     /// Blob resolution (Fig. 7): particles of the glass tile.
     pub glass_n: usize,
-    /// The paper's resolution and the costly extensions (`--full`): Fig. 2 at 1:100.
+    /// The paper's resolution and the costly extensions (`--full`): Fig. 2 at 1:100, the KHI
+    /// ablations at three and two resolutions.
     pub full: bool,
+    /// The quick run (`--quick`): the KHI ablations at their lowest resolution only.
+    pub quick: bool,
 }
 
 impl Default for Settings {
@@ -28,6 +31,7 @@ impl Default for Settings {
             khi_columns: fig3::COLUMNS,
             glass_n: fig7::GLASS_N,
             full: false,
+            quick: false,
         }
     }
 }
@@ -39,6 +43,7 @@ impl Settings {
         Self {
             khi_columns: fig3::QUICK_COLUMNS,
             glass_n: fig7::QUICK_GLASS_N,
+            quick: true,
             ..Self::default()
         }
     }
@@ -61,8 +66,6 @@ pub struct Check {
     /// Help text, one or more lines.
     pub about: &'static str,
     pub run: fn(&Settings, Option<&Path>) -> Result<Vec<Row>>,
-    /// Part of the default run (all checks); `false`: only with `--check <name>`.
-    pub default: bool,
 }
 
 /// Every check, in the order the binary runs them.
@@ -72,99 +75,127 @@ pub static CHECKS: [Check; 12] = [
         about: "force across a density step in pressure equilibrium (1-D, 2-D;\n\
                 1:2 and 1:10; standard SPH, CW03, I02 GSPH linear/cubic)",
         run: |_, out| fig1::check(&fig1::Config::default(), out),
-        default: true,
     },
     Check {
         name: "fig2",
         about: "perturbation damping test of section 3.2 to 4 t_sc",
         run: |s, out| fig2::check(s.nx, out),
-        default: true,
     },
     Check {
         name: "fig2-contrast",
         about: "the fig2 damping test between layers 1:10 (I02 GSPH's claim, its\n\
                 convergence with resolution; every scheme at 1:2/1:10, with --full 1:100)",
         run: |s, out| fig2::contrast::check(s.full, out),
-        default: true,
     },
     Check {
         name: "fig3",
         about: "KHI between layers 1:2 to 2 tau_KH (growth rate against linear theory,\n\
                 roll-up; I02 GSPH, standard SPH, first-order GSPH, CW03)",
         run: |s, out| fig3::check(s.khi_columns, out),
-        default: true,
     },
     Check {
         name: "fig4",
         about: "pressure noise at the interface of the fig3 runs (I02 GSPH against SPH)",
         run: |s, out| fig3::check_pressure(s.khi_columns, out),
-        default: true,
     },
     Check {
         name: "fig5",
         about: "KHI between layers 1:10 to 1.25 tau_KH (I02 GSPH, standard SPH)",
         run: |s, out| fig5::check(s.khi_columns, out),
-        default: true,
     },
     Check {
         name: "fig6",
         about: "the fig3 KHI on a lattice rotated by 45 degrees (I02 GSPH)",
         run: |s, out| fig6::check(s.khi_columns, out),
-        default: true,
     },
     Check {
         name: "fig7",
         about: "blob test to 8 tau_cc: cloud fraction of I02 GSPH against standard SPH",
         run: |s, out| fig7::check(s.glass_n, out),
-        default: true,
     },
     Check {
         name: "stability",
         about: "linear spectrum of a lattice at rest (faer; pairing chart kernel x eta),\n\
                 Toro's tests 1-5 for every scheme and solver, limiter oscillations at Sod",
         run: |_, out| stability::check(&stability::Config::standard()?, out),
-        default: true,
     },
     Check {
         name: "ablation",
         about: "the fig1 force and the fig2 damping for momentum equation x kernel x\n\
                 force-kernel width x eta: which factor moves the result (like against like)",
         run: |s, out| ablation::check(s.nx, out),
-        default: true,
     },
     Check {
         name: "khi-ablation",
         about: "growth rate of the fig3 KHI mode for I02 GSPH with one ingredient changed\n\
-                at a time, and SPH, at 32/48/64 columns (or --columns / --quick alone),\n\
-                against CPU time (not in the default run: 16 min on 2 cores)",
-        run: |s, out| {
-            let columns = if s.khi_columns == fig3::COLUMNS {
-                khi_ablation::COLUMNS.to_vec()
-            } else {
-                vec![s.khi_columns]
-            };
-            khi_ablation::check(&columns, out)
-        },
-        default: false,
+                at a time, and SPH, at 32/48 columns (--full: 32/48/64; --columns or\n\
+                --quick: one resolution), against CPU time",
+        run: |s, out| khi_ablation::check(&khi_ablation_columns(s), out),
     },
     Check {
         name: "shear-ablation",
-        about: "the khi-ablation variants on the smooth shear layer at nx = 32 and 64 (or --nx\n\
-                alone) to t = 1.5: amplitude gain and growth rate against CPU time (not in the\n\
-                default run: 9 min on 2 cores)",
-        run: |s, out| {
-            let nxs = if s.nx == fig2::NX_DEFAULT {
-                shear_ablation::NXS.to_vec()
-            } else {
-                vec![s.nx]
-            };
-            shear_ablation::check(&nxs, out)
-        },
-        default: false,
+        about: "the khi-ablation variants on the smooth shear layer at nx = 64 (--full: 32\n\
+                and 64; --nx: that one; --quick: 32) to t = 1.5: amplitude gain and growth\n\
+                rate against CPU time",
+        run: |s, out| shear_ablation::check(&shear_ablation_nxs(s), out),
     },
 ];
+
+/// Resolutions of the KHI ablation: `--columns` alone where given, [`fig3::QUICK_COLUMNS`]
+/// with `--quick`, [`khi_ablation::FULL_COLUMNS`] with `--full`, else [`khi_ablation::COLUMNS`].
+fn khi_ablation_columns(s: &Settings) -> Vec<usize> {
+    if s.full {
+        khi_ablation::FULL_COLUMNS.to_vec()
+    } else if s.quick || s.khi_columns != fig3::COLUMNS {
+        vec![s.khi_columns]
+    } else {
+        khi_ablation::COLUMNS.to_vec()
+    }
+}
+
+/// Lattice sides of the shear ablation: `--nx` alone where given, the smallest of
+/// [`shear_ablation::FULL_NXS`] with `--quick`, all of them with `--full`, else
+/// [`shear_ablation::NXS`].
+fn shear_ablation_nxs(s: &Settings) -> Vec<usize> {
+    if s.full {
+        shear_ablation::FULL_NXS.to_vec()
+    } else if s.quick {
+        shear_ablation::FULL_NXS[..1].to_vec()
+    } else if s.nx != fig2::NX_DEFAULT {
+        vec![s.nx]
+    } else {
+        shear_ablation::NXS.to_vec()
+    }
+}
 
 /// The check called `name`.
 pub fn find(name: &str) -> Option<&'static Check> {
     CHECKS.iter().find(|c| c.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ablation_resolutions_follow_the_flags() {
+        let with = |f: fn(&mut Settings)| {
+            let mut s = Settings::default();
+            f(&mut s);
+            (khi_ablation_columns(&s), shear_ablation_nxs(&s))
+        };
+        assert_eq!(with(|_| ()), (vec![32, 48], vec![64]));
+        assert_eq!(
+            with(|s| *s = Settings::full()),
+            (vec![32, 48, 64], vec![32, 64])
+        );
+        assert_eq!(with(|s| *s = Settings::quick()), (vec![32], vec![32]));
+        assert_eq!(
+            with(|s| {
+                s.khi_columns = 96;
+                s.nx = 128;
+            }),
+            (vec![96], vec![128])
+        );
+    }
 }

@@ -41,6 +41,8 @@ pub const GLASS_N: usize = 256;
 /// ... of `--quick`, and of `--full` (N = 100 900, the paper's 7688 + 93139).
 pub const QUICK_GLASS_N: usize = 128;
 pub const FULL_GLASS_N: usize = 3910;
+/// Glass tiles of the resolution study (`--study`): N ≈ 3 300, 6 600, 13 200.
+pub const STUDY_GLASS_N: [usize; 3] = [128, 256, 512];
 
 /// The periodic glass of `n` particles, made once per process.
 pub fn glass(n: usize) -> Result<Arc<Glass<2>>> {
@@ -95,6 +97,61 @@ pub fn check(glass_n: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         write_maps(&runs, dir)?;
     }
     Ok(rows(&Blob::cin10(), &*glass(glass_n)?, &runs))
+}
+
+/// The resolution study: both schemes at each of [`STUDY_GLASS_N`], one row per run with the
+/// cloud fraction at [`T_END`] and one per resolution with the ratio the check asserts at the
+/// default resolution; writes `fig7_study.csv` into `out` (if given).
+pub fn study(out: Option<&Path>) -> Result<Vec<Row>> {
+    let end = |r: &BlobRun| r.record.metric.last().copied().unwrap_or(f64::NAN);
+    let mut rows = Vec::new();
+    let mut csv = String::from("scheme,glass_n,n,n_blob,steps,wall_s,cloud_fraction_end,t_half\n");
+    for glass_n in STUDY_GLASS_N {
+        let runs = SCHEMES
+            .iter()
+            .map(|s| run(s, glass_n))
+            .collect::<Result<Vec<_>>>()?;
+        for r in &runs {
+            let rec = &r.record;
+            csv.push_str(&format!(
+                "{},{glass_n},{},{},{},{:.3},{:.6e},{:.6e}\n",
+                rec.scheme,
+                rec.n,
+                r.n_blob,
+                rec.steps,
+                rec.wall_s,
+                end(r),
+                time_below(rec, 0.5)
+            ));
+            rows.push(Row::new(
+                "fig7-study",
+                rec.scheme.as_str(),
+                "resolution study: cloud fraction at 2.5 tau_KH,blob",
+                format!(
+                    "cloud fraction at t = {T_END} tau_cc (glass of {glass_n}, N={}, blob {})",
+                    rec.n, r.n_blob
+                ),
+                end(r),
+                Cmp::Info,
+            ));
+        }
+        if let [gsph, sph] = &runs[..] {
+            rows.push(Row::new(
+                "fig7-study",
+                format!("{}/{}", gsph.record.scheme, sph.record.scheme),
+                "resolution study: I02 GSPH's cloud fraction over standard SPH's",
+                format!("cloud fraction ratio at {T_END} tau_cc (glass of {glass_n})"),
+                end(gsph) / end(sph),
+                Cmp::Info,
+            ));
+        }
+    }
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let path = dir.join("fig7_study.csv");
+        std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    }
+    Ok(rows)
 }
 
 /// The first time (τ_cc) at which the cloud fraction falls below `level`, NaN if it never does.

@@ -9,12 +9,17 @@
 //! and the cost (CPU seconds of all threads, µs per particle-step). The accuracy a user buys is
 //! |1 − rate/theory| against the CPU time of the run (`ablation_khi.png`, with the Pareto front).
 //!
-//! Two claims are asserted, each against its no-effect value 0:
+//! Three claims are asserted:
 //! - the force kernel at h (σ = 1) grows the mode faster than the paper's √2 h at equal
 //!   resolution, η and interpolant, at every resolution (at 64 columns the wider kernel's support 3√2 h = 6.4 Δx
 //!   exceeds the decay length 1/k = 5.1 Δx of the mode's eigenfunction);
 //! - the paper's scheme converges toward the theory: its rate/theory rises from each
-//!   resolution to the next.
+//!   resolution to the next (no-effect value 0);
+//! - the [`gsph::riemann::Adaptive`] solver (linearised answer for weak waves) gives the
+//!   exact solver's KHI: the amplitude M(1 τ_KH)/M(0) within [`SOLVER_TOL`] relative, and the
+//!   fitted rate within [`SOLVER_TOL`] of the theory's rate, at every resolution.
+//!
+//! The main job runs [`COLUMNS`]; `--full` adds 64 columns ([`FULL_COLUMNS`]).
 
 use std::path::Path;
 use std::sync::Arc;
@@ -31,7 +36,7 @@ use crate::variants::parse;
 /// The variants, as (scheme spec, the ingredient changed from the paper's scheme): the paper's
 /// I02 GSPH first, then one change at a time, two pairs of changes, first order and standard
 /// SPH.
-pub const VARIANTS: [(&str, &str); 12] = [
+pub const VARIANTS: [(&str, &str); 13] = [
     ("gsph2/exact/linear/minmod", "the paper's scheme"),
     ("gsph2/exact/linear/minmod/sigma=1", "force kernel at h"),
     ("gsph2/exact/cubic/minmod", "cubic V2"),
@@ -47,11 +52,23 @@ pub const VARIANTS: [(&str, &str); 12] = [
     ),
     ("gsph1/exact/linear", "first order"),
     ("sph", "standard SPH (M4, grad-h)"),
+    ("gsph2/adaptive/linear/minmod", "adaptive solver"),
 ];
 
-/// Upper-layer columns of the three resolutions (16, 24 and 32 particles per wavelength in
-/// the light layer).
-pub const COLUMNS: [usize; 3] = [32, 48, 64];
+/// The spec of the adaptive-solver variant in [`VARIANTS`], compared with the paper's scheme.
+const ADAPTIVE: &str = "gsph2/adaptive/linear/minmod";
+
+/// Largest relative difference of the adaptive solver's KHI from the exact solver's: 1 %, the
+/// tolerance within which a faster solver must reproduce the exact paths' results.
+pub const SOLVER_TOL: f64 = 0.01;
+
+/// Upper-layer columns of the main job's two resolutions (16 and 24 particles per wavelength
+/// in the light layer): the cheapest pair that decides the asserted claims (the width and
+/// solver rows hold at 32 columns, the convergence row needs two resolutions).
+pub const COLUMNS: [usize; 2] = [32, 48];
+
+/// The three resolutions of `--full` (16, 24 and 32 particles per wavelength).
+pub const FULL_COLUMNS: [usize; 3] = [32, 48, 64];
 
 /// One run of the matrix.
 #[derive(Clone, Debug)]
@@ -146,6 +163,7 @@ pub fn rows(entries: &[Entry]) -> Vec<Row> {
         ));
     }
     out.extend(width_rows(entries));
+    out.extend(solver_rows(entries));
     let paper = VARIANTS[0].0;
     let mut columns: Vec<usize> = entries.iter().map(|e| e.run.columns).collect();
     columns.sort_unstable();
@@ -188,6 +206,43 @@ pub fn width_rows(entries: &[Entry]) -> Vec<Row> {
             ))
         })
         .collect()
+}
+
+/// The asserted solver rows: at every resolution measured, the adaptive solver's amplitude
+/// gain and fitted rate against the exact solver's (the paper's scheme otherwise).
+pub fn solver_rows(entries: &[Entry]) -> Vec<Row> {
+    let paper = VARIANTS[0].0;
+    let mut out = Vec::new();
+    for e in entries.iter().filter(|e| e.spec == paper) {
+        let Some(a) = find(entries, ADAPTIVE, e.run.columns) else {
+            continue;
+        };
+        let scheme = format!("{}/{}", a.run.scheme, e.run.scheme);
+        let claim = "the adaptive Riemann solver gives the exact solver's KHI (within 1 %)";
+        out.push(Row::new(
+            "khi-ablation",
+            scheme.clone(),
+            claim,
+            format!(
+                "|gain(adaptive) / gain(exact) - 1|, M(1 tau_KH)/M(0) {:.5} against {:.5} ({} columns)",
+                a.amp_gain, e.amp_gain, e.run.columns
+            ),
+            (a.amp_gain / e.amp_gain - 1.0).abs(),
+            Cmp::Below(SOLVER_TOL),
+        ));
+        out.push(Row::new(
+            "khi-ablation",
+            scheme,
+            claim,
+            format!(
+                "|rate(adaptive) - rate(exact)| / theory, {:.5} against {:.5} ({} columns)",
+                a.rate_ratio, e.rate_ratio, e.run.columns
+            ),
+            (a.rate_ratio - e.rate_ratio).abs(),
+            Cmp::Below(SOLVER_TOL),
+        ));
+    }
+    out
 }
 
 /// `ablation_khi.csv`: one line per run.
@@ -248,7 +303,7 @@ fn figure(entries: &[Entry]) -> Figure {
         label: "Pareto front (all runs)".into(),
         points: pareto_front(&all),
         style: Style::Dashed,
-        colour: 12,
+        colour: crate::plot::GREY,
     });
     let top = entries.iter().map(|e| e.run.columns).max().unwrap_or(0);
     let setup = Khi::cin10_1to2();
@@ -283,7 +338,7 @@ fn figure(entries: &[Entry]) -> Figure {
             })
             .collect(),
         style: Style::Dashed,
-        colour: 12,
+        colour: crate::plot::GREY,
     });
     // Head room above the data for the legend: a factor `room` of the span (linear axes) or
     // of the decades (log axes).

@@ -36,7 +36,7 @@ instabilities with Godunov SPH', with gsph.
 Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
                     [--glass-n <n>] [--quick | --full] [--study] [--json]
 
-  --check <name>     run one check (default: all but khi-ablation): {names}
+  --check <name>     run one check (default: all): {names}
 {checks}  --out <dir>        folder for the CSV and PNG files and checks.txt / checks.json
                      (default paper-checks/out)
   --nx <n>           Fig. 2 resolution: upper-layer columns (default {nx}, N = 2520;
@@ -45,12 +45,16 @@ Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
                      N = {khi_n}; the paper's N = 1e5 is about 240)
   --glass-n <n>      blob resolution (fig7): particles of the glass tile (default {glass_n},
                      N = {blob_n}; the paper's N = 1e5 is about 3910)
-  --quick            the KHI at {quick_c} columns and the blob at a glass of {quick_g}
-                     (minutes; claims that need resolution may fail)
+  --quick            the KHI and its ablation at {quick_c} columns, the shear ablation at
+                     nx = 32, the blob at a glass of {quick_g} (claims that need
+                     resolution may fail)
   --full             the paper's N = 1e5: the KHI at {full_c} columns, the blob at a
-                     glass of {full_g}, and fig2-contrast at 1:100 too (hours)
-  --study            instead of the checks, the KHI resolution study: I02 GSPH on the
-                     1:2 scene at {study} columns to 1 tau_KH
+                     glass of {full_g}; fig2-contrast at 1:100 too, the KHI ablation at
+                     32/48/64 columns, the shear ablation at nx = 32 and 64 (hours)
+  --study            instead of the checks, the resolution studies of fig3 and fig7 (or of
+                     the one --check names): I02 GSPH on the KHI 1:2 scene at {study}
+                     columns to 1 tau_KH; the blob test (I02 GSPH, standard SPH) at
+                     glasses of {study_glass}
   --json             print the rows as a JSON array instead of a table
   --help             this text
 
@@ -59,6 +63,7 @@ Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run
         nx = fig2::NX_DEFAULT,
         columns = fig3::COLUMNS,
         study = fig3::STUDY_COLUMNS.map(|c| c.to_string()).join(", "),
+        study_glass = fig7::STUDY_GLASS_N.map(|c| c.to_string()).join(", "),
         glass_n = fig7::GLASS_N,
         quick_c = fig3::QUICK_COLUMNS,
         quick_g = fig7::QUICK_GLASS_N,
@@ -81,6 +86,9 @@ fn blob_particles(n: usize) -> usize {
     (n as f64 * ((box_area - blob_area) + blob_area * b.chi) / tile_area).round() as usize
 }
 
+/// A resolution study: writes its files into the folder, returns its rows.
+type Study = fn(Option<&std::path::Path>) -> Result<Vec<Row>>;
+
 struct Opts {
     checks: Vec<&'static Check>,
     out: PathBuf,
@@ -91,7 +99,7 @@ struct Opts {
 
 fn parse() -> Result<Option<Opts>> {
     let mut o = Opts {
-        checks: CHECKS.iter().filter(|c| c.default).collect(),
+        checks: CHECKS.iter().collect(),
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/out")),
         settings: Settings::default(),
         json: false,
@@ -165,11 +173,17 @@ fn main() -> ExitCode {
     };
     let mut rows: Vec<Row> = Vec::new();
     if opts.study {
-        match fig3::study(Some(&opts.out)) {
-            Ok(r) => rows.extend(r),
-            Err(e) => {
-                eprintln!("error: fig3 study: {e}");
-                return ExitCode::from(2);
+        let studies: [(&str, Study); 2] = [("fig3", fig3::study), ("fig7", fig7::study)];
+        for (name, study) in studies {
+            if !opts.checks.iter().any(|c| c.name == name) {
+                continue;
+            }
+            match study(Some(&opts.out)) {
+                Ok(r) => rows.extend(r),
+                Err(e) => {
+                    eprintln!("error: {name} study: {e}");
+                    return ExitCode::from(2);
+                }
             }
         }
     }

@@ -35,7 +35,7 @@ const TICK_SCALE: f64 = 0.85;
 
 /// Colour-blind-safe palette (Okabe & Ito 2008), reordered so that the first entries contrast
 /// well on white; yellow is last. `Series::colour` and scatter categories index it modulo its length.
-pub const PALETTE: [(u8, u8, u8); 13] = [
+pub const PALETTE: [(u8, u8, u8); 14] = [
     (0, 114, 178),   // blue
     (213, 94, 0),    // vermillion
     (0, 158, 115),   // bluish green
@@ -48,8 +48,12 @@ pub const PALETTE: [(u8, u8, u8); 13] = [
     (148, 103, 189), // violet
     (188, 189, 34),  // olive
     (23, 190, 207),  // cyan
+    (170, 51, 119),  // wine
     (127, 127, 127), // grey
 ];
+
+/// The index of grey in [`PALETTE`], for reference lines (theory, Pareto fronts).
+pub const GREY: usize = 13;
 
 /// Palette colour `i` (modulo the palette length).
 fn palette(i: usize) -> RGBColor {

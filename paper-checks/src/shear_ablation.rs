@@ -1,8 +1,8 @@
 //! The KHI ablation on the smooth shear layer of McNally et al. (2012)
 //! ([`gsph::scene::shear_layer`]: density 1 | 2 | 1, velocity ±0.5, ramps of width 0.025, seed
 //! v_y = 0.01 sin 4πx, λ = 0.5): the variants of [`crate::khi_ablation::VARIANTS`] at
-//! [`NXS`] particles per box side (16 and 32 per wavelength), each run to [`T_END`] with its
-//! CPU time.
+//! [`NXS`] particles per box side (32 per wavelength; `--full` adds 16 per wavelength,
+//! [`FULL_NXS`]), each run to [`T_END`] with its CPU time.
 //!
 //! Measured: M(t), the mean of the mode amplitudes ([`crate::khi_metrics::mode_amplitude`],
 //! k = 4π) at the two interfaces y = 1/4 and 3/4, after every step; the amplitude gain
@@ -12,7 +12,9 @@
 //!
 //! Asserted, against the no-effect value 1: the force kernel at h (σ = 1) keeps more of the
 //! mode at [`T_END`] than the paper's √2 h at equal resolution, η and interpolant, at every
-//! resolution.
+//! resolution. nx = 64 is the cheapest resolution that decides it: at nx = 32 every I02
+//! variant but the cubic loses 90-95 % of the mode by [`T_END`], and the comparison is between
+//! two damped modes.
 
 use std::path::Path;
 
@@ -28,8 +30,11 @@ use crate::variants::parse;
 
 const CHECK: &str = "shear-ablation";
 
-/// Lattice sides of the runs.
-pub const NXS: [usize; 2] = [32, 64];
+/// Lattice sides of the main job's runs.
+pub const NXS: [usize; 1] = [64];
+
+/// Lattice sides of `--full`.
+pub const FULL_NXS: [usize; 2] = [32, 64];
 
 /// End time of the runs: the time of the amplitude quoted against resolution.
 pub const T_END: f64 = 1.5;

@@ -24,7 +24,7 @@
 //! (`--max-n` raises the top resolution; each doubling of N costs 4×) and the 10 quick
 //! variants on the damping test at nx = 16 … 64 (`--max-nx`, up to 128): about 45 minutes on
 //! one free core. The KHI runs the four families at 32 upper-layer columns (`--quick`, about a
-//! minute) or the 12 variants of the KHI ablation ([`paper_checks::khi_ablation::VARIANTS`]) at
+//! minute) or the 13 variants of the KHI ablation ([`paper_checks::khi_ablation::VARIANTS`]) at
 //! 32 and 48 columns (`--max-columns` adds 64, 96, 128; about 15 minutes on one core at 48).
 //! `--no-damping` skips (b), `--no-khi` skips (c).
 
@@ -60,7 +60,7 @@ Options:
   --max-nx <nx>    largest nx of the damping ladder 16, 24, 32, 48, 64, 96, 128 (default 32
                    with --quick, 64 otherwise)
   --max-columns <c> largest upper-layer columns of the KHI ladder 32, 48, 64, 96, 128
-                   (default 32 with --quick: 4 families; 48 otherwise: 12 variants)
+                   (default 32 with --quick: 4 families; 48 otherwise: 13 variants)
   --no-damping     skip the damping test
   --no-khi         skip the KHI
   --cpu-time       plot CPU time (Linux schedstat) instead of wall time: robust on a shared
