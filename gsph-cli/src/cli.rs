@@ -67,6 +67,11 @@ pub struct RunArgs {
     #[arg(long, value_name = "NX")]
     pub nx: Option<usize>,
 
+    /// Damping: the lower layer's density over the upper's, an integer of at least 1
+    /// [default: 2, the paper's Fig. 2].
+    #[arg(long, value_name = "CHI")]
+    pub chi: Option<usize>,
+
     /// Tube scene: the state for x < 0 as rho,u,P.
     #[arg(long, value_name = "RHO,U,P", value_parser = parse_state)]
     pub left: Option<[f64; 3]>,
@@ -157,6 +162,7 @@ impl RunArgs {
             dim: self.dim,
             n: self.n,
             nx: self.nx,
+            chi: self.chi,
             left: self.left,
             right: self.right,
             gamma: self.gamma,

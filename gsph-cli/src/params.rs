@@ -203,6 +203,8 @@ pub struct Params {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nx: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub chi: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub left: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub right: Option<[f64; 3]>,
@@ -288,6 +290,9 @@ pub struct Resolved {
     pub precision: Precision,
     pub dim: usize,
     pub resolution: Resolution,
+    /// The damping scene's density ratio of the lower layer to the upper (`None` for the other
+    /// scenes).
+    pub chi: Option<usize>,
     /// The shock tube of a tube scene.
     pub tube: Option<ShockTube>,
     pub t_end: f64,
@@ -325,6 +330,7 @@ impl Params {
                 dim,
                 n,
                 nx,
+                chi,
                 left,
                 right,
                 gamma,
@@ -369,7 +375,8 @@ impl Params {
     /// (default 1), 1 or 2 for the density steps (default 1), 2 for the other scenes; `n` ≥ 18
     /// only for shock tubes (default 400), `nx` ≥ 4 only for the shear layer (default 64), the
     /// KHI scenes (default 64), the density steps (light columns per unit length, default 41)
-    /// and the damping test (upper-layer columns, default 40); `left`,
+    /// and the damping test (upper-layer columns, default 40); `chi` ≥ 1 only for the damping
+    /// test (the lower layer's density over the upper's, default 2); `left`,
     /// `right` (ρ, u, P) and `gamma` (default 1.4) only for `tube`, which needs both states;
     /// `ends` only for shock tubes (default open for Toro's tests 2 and 5, mirror otherwise);
     /// `t_end`, `snapshot_every` finite and positive; `diagnostics_every` and `max_steps` ≥ 1;
@@ -445,6 +452,21 @@ impl Params {
                 return err("nx", format!("{nx}: at least 4 lattice columns"));
             }
             Resolution::Columns(nx)
+        };
+        let chi = if scene == SceneName::Damping {
+            let chi = self.chi.unwrap_or(Damping::cin10().chi);
+            if chi == 0 {
+                return err(
+                    "chi",
+                    "0: the lower layer is chi times denser than the upper; at least 1",
+                );
+            }
+            Some(chi)
+        } else {
+            if self.chi.is_some() {
+                not_for("chi", "applies to the damping scene (its density ratio)")?;
+            }
+            None
         };
         let tube = if tube_scene {
             if scene != SceneName::Tube {
@@ -558,6 +580,7 @@ impl Params {
             precision: self.precision.unwrap_or(Precision::F64),
             dim,
             resolution,
+            chi,
             tube,
             t_end,
             max_steps: self.max_steps,
@@ -630,6 +653,7 @@ impl Resolved {
             dim: Some(self.dim),
             n,
             nx,
+            chi: self.chi,
             left: self.tube.filter(|_| custom).map(|t| st(t.left())),
             right: self.tube.filter(|_| custom).map(|t| st(t.right())),
             gamma: self.tube.filter(|_| custom).map(|t| t.gamma()),
@@ -678,6 +702,7 @@ impl Resolved {
             dim,
             n,
             nx,
+            chi,
             left,
             right,
             gamma,

@@ -199,7 +199,7 @@ pub fn build_scene<T: Real, const D: usize>(
         return Ok((scene, Metric::MaxSpeed));
     }
     if r.scene == SceneName::Damping {
-        let damping = Damping::cin10();
+        let damping = Damping::cin10().with_chi(r.chi.unwrap_or(Damping::cin10().chi));
         let scene = damping.scene::<T>(n, eta).map_err(Error::Setup)?;
         let metric = Metric::ModeAmplitude {
             k: damping.kappa,

@@ -838,17 +838,23 @@ fn fig_scene<const D: usize>(
     scene: SceneName,
     scheme: &str,
     nx: usize,
+    chi: Option<usize>,
     layer_rho: impl Fn(&std::collections::HashMap<String, Vec<f64>>, usize) -> f64,
     interior: impl Fn(&std::collections::HashMap<String, Vec<f64>>, usize) -> bool,
     periodic_axes: &[usize],
 ) -> PathBuf {
-    let name = format!("fig-{scene}-{D}d-{}", scheme.replace('/', "_"));
+    let name = format!(
+        "fig-{scene}-{D}d-{}-chi{}",
+        scheme.replace('/', "_"),
+        chi.unwrap_or(0)
+    );
     let dir = scratch(&name);
     let p = Params {
         scene: Some(scene),
         scheme: Some(scheme.into()),
         dim: Some(D),
         nx: Some(nx),
+        chi,
         max_steps: Some(4),
         sort_every: Some(2),
         quiet: Some(true),
@@ -944,7 +950,7 @@ fn fig1_and_fig2_scenes_run_with_their_stated_states() {
         } else {
             SceneName::Step1to10
         };
-        let dir = fig_scene::<1>(scene, scheme, nx, layer, interior, &[0]);
+        let dir = fig_scene::<1>(scene, scheme, nx, None, layer, interior, &[0]);
         let diag = csv_columns(&dir.join(DIAGNOSTICS));
         if scheme == "gsph2" {
             for &e in &diag["energy_drift"] {
@@ -955,26 +961,39 @@ fn fig1_and_fig2_scenes_run_with_their_stated_states() {
         }
     }
     let (layer, interior) = step(2.0, 17);
-    fig_scene::<2>(SceneName::Step1to2, "gsph2", 17, layer, interior, &[0, 1]);
-
-    let lay = Damping::cin10().layout(16);
-    let upper = lay.a * lay.b;
     fig_scene::<2>(
-        SceneName::Damping,
+        SceneName::Step1to2,
         "gsph2",
-        16,
-        move |s, i| {
-            if (s["tag"][i] as usize) < upper {
-                Damping::RHO_UPPER
-            } else {
-                Damping::cin10().rho_lower()
-            }
-        },
-        // Beyond the density support (3 h) of the other layer; the mirror walls continue the
-        // lattices.
-        |s, i| s["y"][i].abs() > 0.95,
-        &[0],
+        17,
+        None,
+        layer,
+        interior,
+        &[0, 1],
     );
+
+    // The damping test at the paper's 1:2 (`--chi` unset) and at 1:10.
+    for chi in [None, Some(10)] {
+        let damping = Damping::cin10().with_chi(chi.unwrap_or(2));
+        let lay = damping.layout(16);
+        let upper = lay.a * lay.b;
+        fig_scene::<2>(
+            SceneName::Damping,
+            "gsph2",
+            16,
+            chi,
+            move |s, i| {
+                if (s["tag"][i] as usize) < upper {
+                    Damping::RHO_UPPER
+                } else {
+                    damping.rho_lower()
+                }
+            },
+            // Beyond the density support (3 h) of the other layer; the mirror walls continue
+            // the lattices.
+            |s, i| s["y"][i].abs() > 0.95,
+            &[0],
+        );
+    }
 }
 
 /// The new scenes' dimensions and resolutions are checked by key.
@@ -1004,6 +1023,14 @@ fn fig_scene_parameters_name_the_key() {
     assert_eq!(d.t_end, 4.0 * gsph::scene::Damping::T_SC);
     assert_eq!(resolve(&["damping", "--dim", "1"]).err(), Some("dim"));
     assert_eq!(resolve(&["damping", "--ends", "open"]).err(), Some("ends"));
+    assert_eq!(d.chi, Some(2));
+    assert_eq!(
+        resolve(&["damping", "--chi", "10"]).map(|r| r.chi),
+        Ok(Some(10))
+    );
+    assert_eq!(resolve(&["damping", "--chi", "0"]).err(), Some("chi"));
+    assert_eq!(resolve(&["khi-1to2", "--chi", "10"]).err(), Some("chi"));
+    assert_eq!(resolve(&["step-1to2"]).map(|r| r.chi), Ok(None));
     let file = Params::from_toml("scene = \"step-1to10\"\nnx = 20\n").unwrap();
     assert_eq!(file.scene, Some(SceneName::Step1to10));
     assert_eq!(file.nx, Some(20));
