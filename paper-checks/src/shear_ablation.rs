@@ -23,7 +23,7 @@ use gsph::scene::shear_layer;
 use crate::error::{Error, Result};
 use crate::khi_ablation::VARIANTS;
 use crate::khi_metrics::{fit_growth, mode_amplitude};
-use crate::plot::{Figure, Series, Style};
+use crate::plot::{Cell, Figure, Series, Style};
 use crate::record::{Record, Unit, record};
 use crate::report::{Cmp, Row};
 use crate::variants::parse;
@@ -220,9 +220,18 @@ pub fn write_outputs(entries: &[Entry], dir: &Path) -> Result<()> {
             })
         })
         .collect();
+    // The nx axis runs to twice the largest nx, so that the legend has the right half.
+    let low = entries.iter().map(|e| e.nx).min().unwrap_or(0);
+    let x_range = Some((0.75 * low as f64, 2.0 * top as f64));
     let chart = |title: String, x: &str, y: &str, log_y: bool, series: Vec<Series>| {
         let legend = series.len() > 1 && title.starts_with("amplitude");
-        crate::plot::chart(title, x, y, log_y, series, legend)
+        let mut cell = crate::plot::chart(title, x, y, log_y, series, legend);
+        if let Cell::Chart(panel) = &mut cell
+            && x == "nx"
+        {
+            panel.x_range = x_range;
+        }
+        cell
     };
     let fig = Figure {
         title: "KHI ablation on the smooth shear layer (McNally et al. 2012)".into(),
