@@ -34,8 +34,8 @@ use crate::report::{Cmp, Row};
 use crate::variants::parse;
 
 /// The variants, as (scheme spec, the ingredient changed from the paper's scheme): the paper's
-/// I02 GSPH first, then one change at a time, two pairs of changes, first order and standard
-/// SPH.
+/// I02 GSPH first, then one change at a time, two pairs of changes, first order, standard
+/// SPH and the adaptive Riemann solver.
 pub const VARIANTS: [(&str, &str); 13] = [
     ("gsph2/exact/linear/minmod", "the paper's scheme"),
     ("gsph2/exact/linear/minmod/sigma=1", "force kernel at h"),
@@ -52,11 +52,11 @@ pub const VARIANTS: [(&str, &str); 13] = [
     ),
     ("gsph1/exact/linear", "first order"),
     ("sph", "standard SPH (M4, grad-h)"),
-    ("gsph2/adaptive/linear/minmod", "adaptive solver"),
+    (ADAPTIVE, "adaptive solver"),
 ];
 
 /// The spec of the adaptive-solver variant in [`VARIANTS`], compared with the paper's scheme.
-const ADAPTIVE: &str = "gsph2/adaptive/linear/minmod";
+pub const ADAPTIVE: &str = "gsph2/adaptive/linear/minmod";
 
 /// Largest relative difference of the adaptive solver's KHI from the exact solver's: 1 %, the
 /// tolerance within which a faster solver must reproduce the exact paths' results.

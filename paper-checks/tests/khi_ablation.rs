@@ -5,7 +5,7 @@
 //! matrix at 32 and 48 columns: `cargo run --release -p paper-checks -- --check khi-ablation`
 //! (`--full` adds 64).
 
-use paper_checks::khi_ablation::{VARIANTS, measure, solver_rows, width_rows};
+use paper_checks::khi_ablation::{ADAPTIVE, VARIANTS, measure, solver_rows, width_rows};
 use paper_checks::report::{assert_all, table};
 
 #[test]
@@ -19,11 +19,7 @@ fn the_force_kernel_at_h_grows_the_mode_faster() {
 
 #[test]
 fn the_adaptive_solver_gives_the_exact_solvers_khi() {
-    let adaptive = VARIANTS
-        .iter()
-        .find(|v| v.0.starts_with("gsph2/adaptive/"))
-        .copied()
-        .unwrap();
+    let adaptive = *VARIANTS.iter().find(|v| v.0 == ADAPTIVE).unwrap();
     let entries = measure(&[VARIANTS[0], adaptive], &[32]).unwrap();
     let rows = solver_rows(&entries);
     eprintln!("{}", table(&rows));
