@@ -58,6 +58,13 @@ pub struct BlobRun {
     pub n_blob: usize,
 }
 
+impl BlobRun {
+    /// The cloud fraction at the end of the run ([`T_END`]), NaN for an empty record.
+    pub fn end_fraction(&self) -> f64 {
+        self.record.metric.last().copied().unwrap_or(f64::NAN)
+    }
+}
+
 /// The run of `spec` at `glass_n` to [`T_END`], once per process.
 pub fn run(spec: &str, glass_n: usize) -> Result<Arc<BlobRun>> {
     static RUNS: Memo<BlobRun> = Memo::new();
@@ -103,7 +110,6 @@ pub fn check(glass_n: usize, out: Option<&Path>) -> Result<Vec<Row>> {
 /// cloud fraction at [`T_END`] and one per resolution with the ratio the check asserts at the
 /// default resolution; writes `fig7_study.csv` into `out` (if given).
 pub fn study(out: Option<&Path>) -> Result<Vec<Row>> {
-    let end = |r: &BlobRun| r.record.metric.last().copied().unwrap_or(f64::NAN);
     let mut rows = Vec::new();
     let mut csv = String::from("scheme,glass_n,n,n_blob,steps,wall_s,cloud_fraction_end,t_half\n");
     for glass_n in STUDY_GLASS_N {
@@ -120,7 +126,7 @@ pub fn study(out: Option<&Path>) -> Result<Vec<Row>> {
                 r.n_blob,
                 rec.steps,
                 rec.wall_s,
-                end(r),
+                r.end_fraction(),
                 time_below(rec, 0.5)
             ));
             rows.push(Row::new(
@@ -131,7 +137,7 @@ pub fn study(out: Option<&Path>) -> Result<Vec<Row>> {
                     "cloud fraction at t = {T_END} tau_cc (glass of {glass_n}, N={}, blob {})",
                     rec.n, r.n_blob
                 ),
-                end(r),
+                r.end_fraction(),
                 Cmp::Info,
             ));
         }
@@ -141,7 +147,7 @@ pub fn study(out: Option<&Path>) -> Result<Vec<Row>> {
                 format!("{}/{}", gsph.record.scheme, sph.record.scheme),
                 "resolution study: I02 GSPH's cloud fraction over standard SPH's",
                 format!("cloud fraction ratio at {T_END} tau_cc (glass of {glass_n})"),
-                end(gsph) / end(sph),
+                gsph.end_fraction() / sph.end_fraction(),
                 Cmp::Info,
             ));
         }
@@ -191,7 +197,6 @@ pub fn rows(setup: &Blob, glass: &Glass<2>, runs: &[Arc<BlobRun>]) -> Vec<Row> {
             Cmp::Info,
         ),
     ];
-    let end = |r: &BlobRun| r.record.metric.last().copied().unwrap_or(f64::NAN);
     for r in runs {
         let rec = &r.record;
         let tag = format!("N={}, blob {}", rec.n, r.n_blob);
@@ -208,7 +213,7 @@ pub fn rows(setup: &Blob, glass: &Glass<2>, runs: &[Arc<BlobRun>]) -> Vec<Row> {
             rec.scheme.as_str(),
             "cloud fraction at 2.5 tau_KH,blob (reported)",
             format!("cloud fraction at t = {T_END} tau_cc ({tag})"),
-            end(r),
+            r.end_fraction(),
             Cmp::Info,
         ));
         out.push(Row::new(
@@ -240,7 +245,7 @@ pub fn rows(setup: &Blob, glass: &Glass<2>, runs: &[Arc<BlobRun>]) -> Vec<Row> {
                 "cloud fraction ratio at {T_END} tau_cc (glass of {})",
                 gsph.glass_n
             ),
-            end(gsph) / end(sph),
+            gsph.end_fraction() / sph.end_fraction(),
             Cmp::Below(1.0),
         ));
     }
