@@ -8,12 +8,17 @@
 //! columns/√2 upper columns, so that its spacing equals that of the aligned Fig. 3 run it is
 //! compared with.
 //!
-//! The tolerance is the run-to-run variation of each metric, measured on a second aligned run
-//! of the same physical set-up whose lower lattice is shifted by half a column
-//! ([`Khi::lower_shift`]), i.e. another particle arrangement at the interface: with δ the
-//! difference between the two aligned runs (about √2 times the spread σ of one run), the
-//! diagonal run agrees with the aligned one when |diagonal − aligned| < [`SPREADS`] δ, i.e. within
-//! about 3σ (|a − b| of two draws is √2σ).
+//! The tolerance is the discretisation error of each metric on the aligned lattice, estimated
+//! by the change of the metric between the aligned run at `columns` and one at
+//! [`coarse_columns`] (3/4 as many columns). With e(N) = m(N) − m(∞) ∝ N^−p, the change is
+//! |m(N) − m(3N/4)| = ((4/3)^p − 1) e(N), a third of e(N) at p = 1 and below e(N) for
+//! p < 2.4: the threshold is at most the error of the aligned run itself. The diagonal run
+//! agrees with the aligned one when |diagonal − aligned| is below it, i.e. when the lattice's
+//! direction changes the result by less than the aligned run's own resolution error.
+//!
+//! Two aligned runs whose lower lattices differ by a shift of half a column differ by 2.5e-5 of
+//! the theory's rate at 64 columns and 1e-4 at 96 (README): a sub-lattice shift is no measure
+//! of the error of the aligned lattice, so the tolerance is not taken from it.
 
 use std::path::Path;
 
@@ -26,8 +31,11 @@ use crate::khi::{KhiRun, Request, output, run_cached};
 use crate::report::{Cmp, Row};
 use crate::variants::parse;
 
-/// Multiple of the aligned runs' difference δ that the diagonal run may differ by.
-pub const SPREADS: f64 = 3.0;
+/// Upper columns of the coarser aligned run that estimates the error of the aligned run at
+/// `columns`: 3/4 as many (48 for 64).
+pub fn coarse_columns(columns: usize) -> usize {
+    columns * 3 / 4
+}
 
 /// Upper columns of the diagonal run compared with an aligned run at `columns`: the same
 /// particle spacing.
@@ -48,16 +56,7 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         snaps: fig3::SNAPSHOTS.to_vec(),
     })?;
     let aligned = fig3::run_scheme(spec, columns)?;
-    let shifted = run_cached(&Request {
-        setup: Khi {
-            lower_shift: 0.5,
-            ..Khi::cin10_1to2()
-        },
-        spec: parse(spec)?,
-        columns,
-        t_end: 2.0,
-        snaps: fig3::SNAPSHOTS.to_vec(),
-    })?;
+    let coarse = fig3::run_scheme(spec, coarse_columns(columns))?;
     if let Some(dir) = out {
         let runs = [diag.clone(), aligned.clone()];
         output::write_mode(&setup, &runs, dir, "fig6")?;
@@ -77,7 +76,7 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
     for (what, r) in [
         ("diagonal", &diag),
         ("aligned", &aligned),
-        ("aligned, lower lattice shifted by half a column", &shifted),
+        ("aligned, coarser", &coarse),
     ] {
         let tag = format!("{what} lattice, columns={}, N={}", r.columns, r.n);
         rows.push(Row::new(
@@ -101,16 +100,17 @@ pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {
         ("fitted rate / theory", &rate as &dyn Fn(&KhiRun) -> f64),
         ("overturned column fraction at 2 tau_KH", &roll),
     ] {
-        let delta = (m(&shifted) - m(&aligned)).abs();
+        let error = (m(&aligned) - m(&coarse)).abs();
         rows.push(Row::new(
             "fig6",
             diag.scheme.as_str(),
-            "the KHI does not depend on the lattice's direction (within the run-to-run variation)",
+            "the KHI does not depend on the lattice's direction (within the aligned run's resolution error)",
             format!(
-                "|diagonal - aligned| of the {what} (threshold {SPREADS} x the shifted-lattice difference {delta:.3})"
+                "|diagonal - aligned| of the {what} (threshold |aligned - aligned at {} columns| = {error:.3})",
+                coarse.columns
             ),
             (m(&diag) - m(&aligned)).abs(),
-            Cmp::Below(SPREADS * delta),
+            Cmp::Below(error),
         ));
     }
     Ok(rows)
