@@ -136,6 +136,12 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 *slot += 1;
             }
         }
+        self.cell_h_max.clear();
+        self.cell_h_max.resize(ncells, T::zero());
+        for (&c, &(_, _, hk)) in self.cell_of.iter().zip(&self.points) {
+            let m = &mut self.cell_h_max[c as usize];
+            *m = m.max(hk);
+        }
 
         // 3. Lists, in parallel chunks of consecutive particles.
         const CHUNK: usize = 256;
@@ -147,6 +153,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         let grid = GridView {
             sorted: &self.sorted,
             cell_start: &self.cell_start,
+            cell_h_max: &self.cell_h_max,
             dims: self.dims,
             origin: self.origin,
             inv_cell: self.inv_cell,

@@ -1,8 +1,12 @@
 //! The cell grid: points sorted by cell, and the query of one particle's neighbours.
 //!
-//! Cells are at least half the search radius R wide, and a query visits the 5^D block of cells
-//! around the particle's cell: the searched volume is (5/2)^D R^D instead of 3^D R^D with cells
-//! of width R (2-D: 6.25 against 9 R², for a disc of 3.14 R²).
+//! Cells are at least half the search radius R = κ h_max wide, and a query visits the 5^D block
+//! of cells around the particle's cell: the searched volume is (5/2)^D R^D instead of 3^D R^D
+//! with cells of width R (2-D: 6.25 against 9 R², for a disc of 3.14 R²). A cell of the block
+//! is skipped when its box lies beyond the particle's own reach: κ h_i for a gather list,
+//! κ max(h_i, h_max of the cell) for a symmetric one. Where h varies (h_max/h_i = 3.2 in the
+//! dense layer of the 1 : 10 KHI, 2 in a 3-D Sod tube) this skips most of the block; the lists
+//! are the same, in the same order, as without the test.
 
 use nalgebra::SVector;
 
@@ -12,6 +16,10 @@ use crate::real::Real;
 /// Cells searched per axis around a particle's cell (cells are at least half the reach wide).
 pub(super) const BLOCK: usize = 5;
 
+/// Cells by which the gap to a cell is shortened before it is compared with the reach: far
+/// more than the rounding of (x − origin)/width at any grid size.
+const SLACK: f64 = 1.0 / 16.0;
+
 /// A grid point: packed entry (real index, image code), position, smoothing length.
 pub(super) type Point<T, const D: usize> = (u32, SVector<T, D>, T);
 
@@ -19,6 +27,8 @@ pub(super) type Point<T, const D: usize> = (u32, SVector<T, D>, T);
 pub(super) struct GridView<'a, T: Real, const D: usize> {
     pub sorted: &'a [Point<T, D>],
     pub cell_start: &'a [u32],
+    /// The largest h of the points in each cell (0 for an empty cell).
+    pub cell_h_max: &'a [T],
     pub dims: [usize; D],
     pub origin: SVector<T, D>,
     pub inv_cell: T,
@@ -74,6 +84,11 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
         let self_entry = pack(i, 0);
         let gather_r2 = (kappa * hi) * (kappa * hi);
         let k2 = kappa * kappa;
+        // The particle in cell units, as the cells are assigned (cell_coord).
+        let t: [T; D] = std::array::from_fn(|a| (xi[a] - self.origin[a]) * self.inv_cell);
+        // A cell is skipped when its gap, in cell units and shortened by SLACK cells (so that
+        // rounding near a cell face cannot skip a cell in reach), is at least the reach.
+        let inv2 = self.inv_cell * self.inv_cell;
         // Iterate over the 5^D block of cells around c.
         let blocks = BLOCK.pow(D as u32);
         for b in 0..blocks {
@@ -81,6 +96,7 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
             let mut idx = 0usize;
             let mut ok = true;
             let mut cc = [0usize; D];
+            let mut gap2 = T::zero();
             for axis in 0..D {
                 let off = (bb % BLOCK) as isize - (BLOCK / 2) as isize;
                 bb /= BLOCK;
@@ -90,12 +106,32 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
                     break;
                 }
                 cc[axis] = k as usize;
+                // Gap from the particle to the cell's slab along this axis: the points of cell
+                // k have k ≤ t < k + 1 as computed by cell_coord (or t ≥ k at the top cell).
+                let gap = match off {
+                    o if o < 0 => t[axis] - T::c((k + 1) as f64),
+                    o if o > 0 => T::c(k as f64) - t[axis],
+                    _ => T::zero(),
+                } - T::c(SLACK);
+                if gap > T::zero() {
+                    gap2 += gap * gap;
+                }
             }
             if !ok {
                 continue;
             }
             for axis in (0..D).rev() {
                 idx = idx * self.dims[axis] + cc[axis];
+            }
+            let reach2 = match reach {
+                Reach::Gather => gather_r2,
+                Reach::Symmetric => {
+                    let hm = hi.max(self.cell_h_max[idx]);
+                    k2 * hm * hm
+                }
+            };
+            if gap2 >= reach2 * inv2 {
+                continue;
             }
             let (s, e) = (
                 self.cell_start[idx] as usize,

@@ -10,8 +10,10 @@ use crate::common::Rng;
 const KINDS: [Boundary; 3] = [Boundary::Periodic, Boundary::Mirror, Boundary::Open];
 
 /// Random particles in a box with random per-axis boundaries and per-particle h varying by a
-/// factor of 3; the grid lists must equal the brute-force lists exactly (as sets).
-fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
+/// factor of 3, at random or (`graded`) rising along axis 0 so that the grid's cells differ in
+/// their largest h and a query skips cells; the grid lists must equal the brute-force lists
+/// exactly (as sets).
+fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach, graded: bool) -> TestResult {
     let mut rng = Rng(seed);
     let bc: [Boundary; D] = std::array::from_fn(|_| KINDS[(rng.next_u64() % 3) as usize]);
     let lo = SVector::<f64, D>::from_fn(|_, _| rng.range(-1.0, 0.0));
@@ -21,7 +23,13 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach) -> TestResult {
         .map(|_| SVector::from_fn(|a, _| rng.range(lo[a], hi[a])))
         .collect();
     let kappa = 2.0;
-    let h: Vec<f64> = (0..n).map(|_| rng.range(0.1, 0.3)).collect();
+    let h: Vec<f64> = if graded {
+        x.iter()
+            .map(|p| 0.1 + 0.2 * (p[0] - lo[0]) / (hi[0] - lo[0]))
+            .collect()
+    } else {
+        (0..n).map(|_| rng.range(0.1, 0.3)).collect()
+    };
     let mut nb = Neighbours::new();
     nb.build(&domain, &x, &h, kappa, reach).unwrap();
     let reference = brute_force(&domain, &x, &h, kappa, reach);
@@ -89,20 +97,26 @@ fn run(f: fn(u64) -> TestResult) {
 
 #[test]
 fn grid_matches_brute_force_1d() {
-    run(|s| agrees::<1>(s, 40, Reach::Gather));
-    run(|s| agrees::<1>(s, 40, Reach::Symmetric));
+    run(|s| agrees::<1>(s, 40, Reach::Gather, false));
+    run(|s| agrees::<1>(s, 40, Reach::Symmetric, false));
+    run(|s| agrees::<1>(s, 40, Reach::Gather, true));
+    run(|s| agrees::<1>(s, 40, Reach::Symmetric, true));
 }
 
 #[test]
 fn grid_matches_brute_force_2d() {
-    run(|s| agrees::<2>(s, 150, Reach::Gather));
-    run(|s| agrees::<2>(s, 150, Reach::Symmetric));
+    run(|s| agrees::<2>(s, 150, Reach::Gather, false));
+    run(|s| agrees::<2>(s, 150, Reach::Symmetric, false));
+    run(|s| agrees::<2>(s, 150, Reach::Gather, true));
+    run(|s| agrees::<2>(s, 150, Reach::Symmetric, true));
 }
 
 #[test]
 fn grid_matches_brute_force_3d() {
-    run(|s| agrees::<3>(s, 300, Reach::Gather));
-    run(|s| agrees::<3>(s, 300, Reach::Symmetric));
+    run(|s| agrees::<3>(s, 300, Reach::Gather, false));
+    run(|s| agrees::<3>(s, 300, Reach::Symmetric, false));
+    run(|s| agrees::<3>(s, 300, Reach::Gather, true));
+    run(|s| agrees::<3>(s, 300, Reach::Symmetric, true));
 }
 
 /// Every boundary kind on every axis at once, explicitly (quickcheck's draws could miss one).
