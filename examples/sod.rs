@@ -2,9 +2,16 @@
 //!
 //! cargo run --release --example sod -- --scheme gsph2/exact/linear \
 //!     --n 900 --dim 1 --precision f64 --threads 2 --t-end 0.2 --csv sod.csv [--json]
+//! cargo run --release --example sod -- --dim 3 --n 100000 --steps 3 --threads 1 [--json]
+//!
+//! With `--steps K` the tube is not run to `--t-end`: one untimed warm-up step, then K steps
+//! timed with the wall clock and split by phase, as in the shear example (the cost of a step in
+//! 1-D, 2-D or 3-D).
 
 #[path = "common/cli.rs"]
 mod cli;
+#[path = "common/cost.rs"]
+mod cost;
 
 use std::io::Write;
 use std::time::Instant;
@@ -27,9 +34,13 @@ struct Opts {
     #[arg(long, value_name = "PARTICLES", default_value_t = 900)]
     n: usize,
 
-    /// 1-D tube or 2-D strip.
+    /// 1-D tube, 2-D strip or 3-D bar (periodic transverse axes).
     #[arg(long, value_name = "D", default_value_t = 1)]
     dim: usize,
+
+    /// Time this many steps after a warm-up step instead of running to --t-end.
+    #[arg(long, value_name = "K")]
+    steps: Option<u64>,
 
     /// End time, in (0, 0.28] (before the waves reach the walls).
     #[arg(long, value_name = "T", default_value_t = 0.2)]
@@ -49,8 +60,14 @@ struct Report {
     neighbours: (f64, f64),
 }
 
+/// What a run printed: its errors at `--t-end`, or the cost of `--steps` steps.
+enum Outcome {
+    Run(Report),
+    Cost(cost::Cost),
+}
+
 /// The run of `spec` in precision `T` and `D` dimensions.
-fn run<T: Real, const D: usize>(spec: &SchemeSpec, o: &Opts) -> Result<Report, String> {
+fn run<T: Real, const D: usize>(spec: &SchemeSpec, o: &Opts) -> Result<Outcome, String> {
     let sod = ShockTube::sod();
     let tube = sod
         .scene::<T, D>(o.n, spec.eta(D))
@@ -59,6 +76,9 @@ fn run<T: Real, const D: usize>(spec: &SchemeSpec, o: &Opts) -> Result<Report, S
     let mut sim = spec
         .simulation(tube, RunConfig::default())
         .map_err(|e| e.to_string())?;
+    if let Some(steps) = o.steps {
+        return cost::timed_steps(sim.as_mut(), steps).map(Outcome::Cost);
+    }
     let start = Instant::now();
     let steps = sim
         .run_until(o.t_end, &mut |_| true)
@@ -69,14 +89,14 @@ fn run<T: Real, const D: usize>(spec: &SchemeSpec, o: &Opts) -> Result<Report, S
         write_csv(path, sim.particles(), sod.exact(), o.t_end)
             .map_err(|e| format!("{path}: {e}"))?;
     }
-    Ok(Report {
+    Ok(Outcome::Run(Report {
         name: sim.scheme_name(),
         n,
         steps,
         l1,
         wall,
         neighbours: sim.neighbour_counts(),
-    })
+    }))
 }
 
 fn write_csv<T: Real, const D: usize>(
@@ -117,6 +137,9 @@ fn real_main() -> Result<(), String> {
     let spec = opts.common.scheme;
     let (dim, t_end) = (opts.dim, opts.t_end);
     let precision = opts.common.precision.as_str();
+    if opts.steps == Some(0) {
+        return Err("--steps 0: need at least one timed step".into());
+    }
     if !(t_end > 0.0 && t_end <= 0.28) {
         return Err(format!("--t-end {t_end}: must lie in (0, 0.28]"));
     }
@@ -125,8 +148,28 @@ fn real_main() -> Result<(), String> {
         (1, cli::Precision::F32) => run::<f32, 1>(&spec, &opts),
         (2, cli::Precision::F64) => run::<f64, 2>(&spec, &opts),
         (2, cli::Precision::F32) => run::<f32, 2>(&spec, &opts),
-        (d, _) => Err(format!("--dim {d}: expected 1 or 2")),
+        (3, cli::Precision::F64) => run::<f64, 3>(&spec, &opts),
+        (3, cli::Precision::F32) => run::<f32, 3>(&spec, &opts),
+        (d, _) => Err(format!("--dim {d}: expected 1, 2 or 3")),
     })??;
+    let report = match report {
+        Outcome::Run(r) => r,
+        Outcome::Cost(c) => {
+            if opts.common.json {
+                println!(
+                    "{{\"scene\":\"sod\",\"scheme\":\"{spec}\",\"dim\":{dim},\"precision\":\"{precision}\",{}}}",
+                    c.json_fields()
+                );
+            } else {
+                println!(
+                    "{} (Sod, {dim}-D, {precision}, {} threads), N = {}",
+                    c.name, c.threads, c.n
+                );
+                c.print();
+            }
+            return Ok(());
+        }
+    };
     let pps = report.n as f64 * report.steps as f64 / report.wall;
     if opts.common.json {
         println!(
