@@ -49,7 +49,7 @@ pub const SNAPSHOTS: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
 /// below): the smallest resolution at which the asserted claims are decided, within the main
 /// job's time budget (see the resolution study).
 pub const COLUMNS: usize = 64;
-/// Upper-layer columns of `--quick` and of `--full` (N = 101 472, the paper's N ≈ 10^5).
+/// Upper-layer columns of `--quick` and of `--full` (N = 85 680, the paper's N ≈ 10^5).
 pub const QUICK_COLUMNS: usize = 32;
 pub const FULL_COLUMNS: usize = 240;
 /// Resolutions of the resolution study (`--study`), to [`STUDY_T_END`].

@@ -22,6 +22,9 @@ use crate::variants::parse;
 pub const SCHEMES: [&str; 2] = ["gsph2/exact/linear/minmod", "sph"];
 /// The paper's snapshot times (τ_KH).
 pub const SNAPSHOTS: [f64; 2] = [1.0, 1.25];
+/// Upper-layer columns of `--quick` (N = 3 168; 12 light particles per wavelength): a look at
+/// the figure in a minute and a half, not a decision of its claim, which needs 64.
+pub const QUICK_COLUMNS: usize = 24;
 
 /// Runs Fig. 5 at `columns`, writes its outputs into `out` (if given), returns the rows.
 pub fn check(columns: usize, out: Option<&Path>) -> Result<Vec<Row>> {

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use paper_checks::checks::{self, CHECKS, Check, Settings};
 use paper_checks::report::{self, Row};
-use paper_checks::{Error, Result, fig2, fig3, fig7};
+use paper_checks::{Error, Result, fig2, fig3, fig5, fig7};
 
 /// The help text, with one entry per check of [`CHECKS`].
 fn help() -> String {
@@ -45,9 +45,10 @@ Usage: paper-checks [--check <name>] [--out <dir>] [--nx <n>] [--columns <n>]
                      N = {khi_n}; the paper's N = 1e5 is about 240)
   --glass-n <n>      blob resolution (fig7): particles of the glass tile (default {glass_n},
                      N = {blob_n}; the paper's N = 1e5 is about 3910)
-  --quick            the KHI and its ablation at {quick_c} columns, the shear ablation at
-                     nx = 32, the blob at a glass of {quick_g} (claims that need
-                     resolution may fail)
+  --quick            the figures (fig1-fig7) only: fig2 at nx = {quick_nx}, the KHI at
+                     {quick_c} columns (fig5 at {quick_c5}), the blob at a glass of {quick_g}
+                     (claims that need resolution fail); with --check also the KHI ablation
+                     at {quick_c} columns, the shear ablation at nx = 32
   --full             the paper's N = 1e5: the KHI at {full_c} columns, the blob at a
                      glass of {full_g}; fig2-contrast at 1:100 too, the KHI ablation at
                      32/48/64 columns, the shear ablation at nx = 32 and 64 (hours)
@@ -66,6 +67,8 @@ Exit status: 0 if every asserted row passes, 1 if any fails, 2 on a usage or run
         study_glass = fig7::STUDY_GLASS_N.map(|c| c.to_string()).join(", "),
         glass_n = fig7::GLASS_N,
         quick_c = fig3::QUICK_COLUMNS,
+        quick_c5 = fig5::QUICK_COLUMNS,
+        quick_nx = fig2::NX_QUICK,
         quick_g = fig7::QUICK_GLASS_N,
         full_c = fig3::FULL_COLUMNS,
         full_g = fig7::FULL_GLASS_N,
@@ -105,6 +108,7 @@ fn parse() -> Result<Option<Opts>> {
         json: false,
         study: false,
     };
+    let mut named = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |name: &str| {
@@ -127,6 +131,7 @@ fn parse() -> Result<Option<Opts>> {
                     ))
                 })?;
                 o.checks = vec![check];
+                named = true;
             }
             "--out" => o.out = PathBuf::from(value("--out")?),
             "--columns" => {
@@ -156,6 +161,9 @@ fn parse() -> Result<Option<Opts>> {
             }
         }
     }
+    if o.settings.quick && !named {
+        o.checks.retain(|c| c.figure);
+    }
     Ok(Some(o))
 }
 
@@ -171,6 +179,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let start = Instant::now();
     let mut rows: Vec<Row> = Vec::new();
     if opts.study {
         let studies: [(&str, Study); 2] = [("fig3", fig3::study), ("fig7", fig7::study)];
@@ -221,7 +230,10 @@ fn main() -> ExitCode {
     }
     let asserted = rows.iter().filter(|r| r.asserted()).count();
     let failed = rows.iter().filter(|r| !r.pass).count();
-    eprintln!("{asserted} asserted rows, {failed} failed");
+    eprintln!(
+        "{asserted} asserted rows, {failed} failed; {:.1} s in all",
+        start.elapsed().as_secs_f64()
+    );
     if failed > 0 {
         ExitCode::from(1)
     } else {

@@ -15,13 +15,13 @@
 //! machine); the CSV also holds the CPU time and the run-queue wait of the run (Linux), which
 //! tell whether a run was slowed by other load.
 //!
-//! Matrices: `--quick` runs, on the Sod tube, 10 variants (the four families with the exact
-//! solver and linear interpolant in f64, the other three solvers and the cubic interpolant for
+//! Matrices: `--quick` runs, on the Sod tube, 11 variants (the four families with the exact
+//! solver and linear interpolant in f64, the other four solvers and the cubic interpolant for
 //! second-order GSPH, the cubic interpolant for first order, and second order in f32) at
 //! N ≈ 100, 200, 400, 800, and the damping test for the four families at nx = 16, 24, 32:
 //! about 2 minutes on one free core (with the library's costs of this writing). The full
-//! matrix runs all 21 scheme variants in f32 and f64 on the Sod tube at N ≈ 100 … 1600
-//! (`--max-n` raises the top resolution; each doubling of N costs 4×) and the 10 quick
+//! matrix runs all 25 scheme variants in f32 and f64 on the Sod tube at N ≈ 100 … 1600
+//! (`--max-n` raises the top resolution; each doubling of N costs 4×) and the 11 quick
 //! variants on the damping test at nx = 16 … 64 (`--max-nx`, up to 128): about 45 minutes on
 //! one free core. The KHI runs the four families at 32 upper-layer columns (`--quick`, about a
 //! minute) or the 13 variants of the KHI ablation ([`paper_checks::khi_ablation::VARIANTS`]) at
@@ -52,7 +52,7 @@ of CIN10 4.1, |1 - rate/theory| of the seeded mode's growth rate (c)
 
 Options:
   --out <dir>      output directory (default out/speed-accuracy)
-  --quick          Sod: 10 variants at N = 100..800; damping: 4 families at nx = 16..32;
+  --quick          Sod: 11 variants at N = 100..800; damping: 4 families at nx = 16..32;
                    KHI: 4 families at 32 columns (about 3 minutes); default: the full
                    matrix (about an hour)
   --max-n <n>      largest N of the Sod ladder 100, 200, 400, ... (default 800 with --quick,
@@ -97,11 +97,12 @@ fn v(name: &str, precision: Precision) -> Variant {
     }
 }
 
-const SOLVERS: [SolverKind; 4] = [
+const SOLVERS: [SolverKind; 5] = [
     SolverKind::Exact,
     SolverKind::VanLeer,
     SolverKind::Hllc,
     SolverKind::Acoustic,
+    SolverKind::Adaptive,
 ];
 
 fn variants(quick: bool) -> Vec<Variant> {
@@ -115,6 +116,7 @@ fn variants(quick: bool) -> Vec<Variant> {
             "gsph2/vanleer/linear",
             "gsph2/hllc/linear",
             "gsph2/acoustic/linear",
+            "gsph2/adaptive/linear",
             "gsph2/exact/cubic",
             "gsph1/exact/cubic",
         ]
@@ -828,7 +830,7 @@ fn real_main() -> Result<()> {
         vec![]
     };
     let vars = variants(opts.quick);
-    // The damping test: the four families (quick), or the quick set of 10 variants (full).
+    // The damping test: the four families (quick), or the quick set of 11 variants (full).
     let damping_vars: Vec<Variant> = if opts.quick {
         variants(true)[..4].to_vec()
     } else {

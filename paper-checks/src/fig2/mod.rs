@@ -103,6 +103,8 @@ pub const T_SC: f64 = gsph::scene::Damping::T_SC;
 pub const SNAPSHOTS: [f64; 4] = [0.0, 1.3, 2.7, 4.0];
 /// Default resolution (upper-layer columns) of the tests and of the main job.
 pub const NX_DEFAULT: usize = 40;
+/// Resolution of `--quick` (N = 896).
+pub const NX_QUICK: usize = 24;
 /// The larger resolution of the ignored test.
 pub const NX_LARGE: usize = 80;
 
