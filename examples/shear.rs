@@ -80,17 +80,15 @@ fn real_main() -> Result<(), String> {
         cli::Precision::F64 => run::<f64>(&spec, &opts),
         cli::Precision::F32 => run::<f32>(&spec, &opts),
     })??;
-    if opts.common.json {
-        println!(
-            "{{\"scene\":\"shear\",\"scheme\":\"{spec}\",\"precision\":\"{precision}\",\"nx\":{nx},{}}}",
-            report.json_fields()
-        );
-    } else {
-        println!(
+    report.emit(
+        opts.common.json,
+        &format!(
+            "\"scene\":\"shear\",\"scheme\":\"{spec}\",\"precision\":\"{precision}\",\"nx\":{nx}"
+        ),
+        &format!(
             "{} (2-D shear, {precision}, {} threads), N = {} ({nx}^2)",
             report.name, report.threads, report.n
-        );
-        report.print();
-    }
+        ),
+    );
     Ok(())
 }

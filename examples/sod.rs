@@ -155,18 +155,16 @@ fn real_main() -> Result<(), String> {
     let report = match report {
         Outcome::Run(r) => r,
         Outcome::Cost(c) => {
-            if opts.common.json {
-                println!(
-                    "{{\"scene\":\"sod\",\"scheme\":\"{spec}\",\"dim\":{dim},\"precision\":\"{precision}\",{}}}",
-                    c.json_fields()
-                );
-            } else {
-                println!(
+            c.emit(
+                opts.common.json,
+                &format!(
+                    "\"scene\":\"sod\",\"scheme\":\"{spec}\",\"dim\":{dim},\"precision\":\"{precision}\""
+                ),
+                &format!(
                     "{} (Sod, {dim}-D, {precision}, {} threads), N = {}",
                     c.name, c.threads, c.n
-                );
-                c.print();
-            }
+                ),
+            );
             return Ok(());
         }
     };

@@ -30,12 +30,19 @@ pub struct Timings {
 impl Timings {
     /// The sum of all phases.
     pub fn total(&self) -> f64 {
-        self.density
-            + self.gradients
-            + self.force_build
-            + self.time_step
-            + self.forces
-            + self.update
+        self.phases().iter().map(|(_, v)| v).sum()
+    }
+
+    /// Every phase with its field name, in the order of a step.
+    pub fn phases(&self) -> [(&'static str, f64); 6] {
+        [
+            ("density", self.density),
+            ("gradients", self.gradients),
+            ("force_build", self.force_build),
+            ("time_step", self.time_step),
+            ("forces", self.forces),
+            ("update", self.update),
+        ]
     }
 }
 

@@ -64,17 +64,8 @@ impl Cost {
     }
 
     fn phases(&self) -> [(&'static str, f64); 6] {
-        let t = &self.timings;
         let per_ps = 1e6 / self.particle_steps();
-        [
-            ("density", t.density),
-            ("gradients", t.gradients),
-            ("force_build", t.force_build),
-            ("time_step", t.time_step),
-            ("forces", t.forces),
-            ("update", t.update),
-        ]
-        .map(|(k, v)| (k, v * per_ps))
+        self.timings.phases().map(|(k, v)| (k, v * per_ps))
     }
 
     /// The JSON fields of the cost (without braces), after the caller's own fields.
@@ -108,8 +99,19 @@ impl Cost {
         )
     }
 
+    /// Prints one JSON object, `{head,` the cost's fields `}`, or the title and the cost as
+    /// text.
+    pub fn emit(&self, json: bool, head: &str, title: &str) {
+        if json {
+            println!("{{{head},{}}}", self.json_fields());
+        } else {
+            println!("{title}");
+            self.print();
+        }
+    }
+
     /// The cost as text, after a first line that names the scheme and the scene.
-    pub fn print(&self) {
+    fn print(&self) {
         let pps = self.particle_steps() / self.wall;
         println!(
             "{} steps (after 1 warm-up step of {:.3} s) in {:.3} s to t = {:.4e}: {pps:.3e} particle-steps/s, {:.3} µs per particle-step",

@@ -480,14 +480,7 @@ fn phase_timings_add_up_to_the_steps() {
     }
     let wall = start.elapsed().as_secs_f64();
     let t = sim.timings();
-    for (name, v) in [
-        ("density", t.density),
-        ("gradients", t.gradients),
-        ("force_build", t.force_build),
-        ("time_step", t.time_step),
-        ("forces", t.forces),
-        ("update", t.update),
-    ] {
+    for (name, v) in t.phases() {
         assert!(v > 0.0, "advance: {name} not timed: {v}");
     }
     assert!(
