@@ -8,6 +8,8 @@
 //! dense layer of the 1 : 10 KHI, 2 in a 3-D Sod tube) this skips most of the block; the lists
 //! are the same, in the same order, as without the test.
 
+use std::cmp::Ordering;
+
 use nalgebra::SVector;
 
 use super::{Reach, pack};
@@ -108,10 +110,10 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
                 cc[axis] = k as usize;
                 // Gap from the particle to the cell's slab along this axis: the points of cell
                 // k have k ≤ t < k + 1 as computed by cell_coord (or t ≥ k at the top cell).
-                let gap = match off {
-                    o if o < 0 => t[axis] - T::c((k + 1) as f64),
-                    o if o > 0 => T::c(k as f64) - t[axis],
-                    _ => T::zero(),
+                let gap = match off.cmp(&0) {
+                    Ordering::Less => t[axis] - T::c((k + 1) as f64),
+                    Ordering::Greater => T::c(k as f64) - t[axis],
+                    Ordering::Equal => T::zero(),
                 } - T::c(SLACK);
                 if gap > T::zero() {
                     gap2 += gap * gap;
