@@ -4,7 +4,8 @@
 //! Groups (throughput = particles, so criterion reports particles per second):
 //! - `phases/neighbours/n{N}`: `Neighbours::build`, the density's gather build (Gaussian: reach
 //!   3·1.1 h, the 1.1 search margin `gsph::density::MARGIN`; M4: 2·1.1 h) and the force loop's
-//!   symmetric build (I02: 3√2 h; CW03: 3 h; M4: 2 h);
+//!   symmetric build (I02: 3√2 h; CW03: 3 h; M4: 2 h), and the reverse index of the I02 lists
+//!   (`i02-reverse`, `Neighbours::compute_reverse`);
 //! - `phases/density/n{N}`: `compute_density` with the scheme's adaptive h (its gather build
 //!   included), from converged h as in a running simulation; `fixed-h` is one build + one sum;
 //! - `phases/gradients/n{N}`: `Gradients::compute` over the density's gather lists, ∇ρ only (the
@@ -505,6 +506,23 @@ fn bench_neighbours<T: Real, M: Measurement>(
                 });
             });
         }
+    }
+    // The reverse index of the I02 lists, as the driver computes it after the build.
+    for &t in phase_threads::<T>(large) {
+        let pool = set.pool(t);
+        let mut nb: Option<Neighbours<T, 2>> = None;
+        g.bench_function(format!("i02-reverse/{}/t{t}", T::NAME), |b| {
+            let p = scenes.get(Kind::Gauss, k);
+            let nb = nb.get_or_insert_with(|| {
+                let mut nb = Neighbours::new();
+                let kappa = T::c(3.0 * std::f64::consts::SQRT_2);
+                let (x, h) = (&p.particles.x, &p.particles.h);
+                nb.build(&p.domain, x, h, kappa, Reach::Symmetric)
+                    .expect("build");
+                nb
+            });
+            b.iter(|| pool.install(|| nb.compute_reverse()));
+        });
     }
     g.finish();
 }

@@ -38,7 +38,7 @@ use crate::error::Result;
 use crate::real::Real;
 
 pub use pairs::{EntrySlots, Pair, PairOnce, Pairs, Positioned};
-pub use reverse::NO_REVERSE;
+pub use reverse::{NO_REVERSE, Reverse};
 
 /// Which pairs a neighbour list holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,8 +86,9 @@ pub struct Neighbours<T: Real, const D: usize> {
     dims: [usize; D],
     origin: SVector<T, D>,
     inv_cell: T,
-    reverse: Vec<u32>,
-    cursor: Vec<usize>,
+    reverse: reverse::ReverseIndex,
+    /// The reverse merge's cursors, one array per block of slots.
+    cursors: Vec<Vec<u32>>,
     generation: u64,
     reverse_generation: u64,
 }
@@ -116,8 +117,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             dims: [0; D],
             origin: SVector::zeros(),
             inv_cell: T::one(),
-            reverse: Vec::new(),
-            cursor: Vec::new(),
+            reverse: reverse::ReverseIndex::default(),
+            cursors: Vec::new(),
             generation: 1,
             reverse_generation: 0,
         }

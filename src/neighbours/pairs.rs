@@ -5,7 +5,7 @@ use std::ops::{Index, IndexMut};
 
 use nalgebra::SVector;
 
-use super::{NO_REVERSE, Neighbours, unpack};
+use super::{NO_REVERSE, Neighbours, Reverse, unpack};
 use crate::domain::Image;
 use crate::real::Real;
 
@@ -147,7 +147,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
 /// entry is solved by its own particle.
 #[derive(Clone, Copy, Debug)]
 pub struct PairOnce<'a> {
-    reverse: &'a [u32],
+    reverse: Reverse<'a>,
 }
 
 impl<'a> PairOnce<'a> {
@@ -162,7 +162,7 @@ impl<'a> PairOnce<'a> {
     pub fn owns<T: Real, const D: usize>(&self, i: usize, pair: &Pair<'_, T, D>) -> bool {
         pair.code != 0
             || self.reverse.is_empty()
-            || self.reverse[pair.entry] == NO_REVERSE
+            || self.reverse.get(pair.entry) == NO_REVERSE
             || pair.j > i
     }
 
@@ -179,7 +179,7 @@ impl<'a> PairOnce<'a> {
         if self.owns(i, pair) {
             (results[pair.entry], false)
         } else {
-            (results[self.reverse[pair.entry] as usize], true)
+            (results[self.reverse.get(pair.entry) as usize], true)
         }
     }
 }

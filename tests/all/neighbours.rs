@@ -35,13 +35,26 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach, graded: bool) -> Te
     let reference = brute_force(&domain, &x, &h, kappa, reach);
     if reach == Reach::Symmetric {
         // The reverse index: entry i → (j, 0) points at j → (i, 0), an involution; image
-        // entries have none.
-        nb.compute_reverse();
+        // entries have none. Merged in three blocks of slots (three threads), and the same
+        // index from one block.
+        let pool = |t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+        };
+        let mut serial = nb.clone();
+        pool(1).install(|| serial.compute_reverse());
+        pool(3).install(|| nb.compute_reverse());
         let rev = nb.reverse();
+        let one = serial.reverse();
+        if (0..rev.len()).any(|k| rev.get(k) != one.get(k)) || rev.len() != one.len() {
+            return TestResult::error("the reverse index depends on the thread count");
+        }
         let once = PairOnce::new(&nb);
         for i in 0..n {
             for pair in nb.pairs(i, &x) {
-                let (j, r) = (pair.j, rev[pair.entry]);
+                let (j, r) = (pair.j, rev.get(pair.entry));
                 if !pair.is_real() {
                     if r != NO_REVERSE {
                         return TestResult::error("image entry with a reverse");
@@ -54,7 +67,7 @@ fn agrees<const D: usize>(seed: u64, n: usize, reach: Reach, graded: bool) -> Te
                 let r = r as usize;
                 let back = nb.pairs(j, &x).find(|q| q.entry == r);
                 if back.map(|q| (q.j, q.is_real())) != Some((i, true))
-                    || rev[r] as usize != pair.entry
+                    || rev.get(r) as usize != pair.entry
                 {
                     return TestResult::error(format!("reverse of {i} -> {j} is wrong"));
                 }
