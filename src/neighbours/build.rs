@@ -4,7 +4,7 @@
 use nalgebra::SVector;
 use rayon::prelude::*;
 
-use super::grid::{GridView, cell_index};
+use super::grid::{GridView, cell_index, tests_gaps};
 use super::{Neighbours, Reach, pack};
 use crate::domain::Domain;
 use crate::error::Result;
@@ -39,7 +39,11 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         margin: T,
         reach: Reach,
     ) -> Result<()> {
-        let h_max = h.iter().copied().fold(T::zero(), |a, b| a.max(b));
+        let (h_min, h_max) = h
+            .iter()
+            .fold((T::c(f64::INFINITY), T::zero()), |(lo, hi), &b| {
+                (lo.min(b), hi.max(b))
+            });
         domain.check_support(support * h_max)?;
         let kappa = support * margin;
         let radius = kappa * h_max;
@@ -136,11 +140,14 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 *slot += 1;
             }
         }
+        // The largest h per cell, read only by queries that test the gaps to cells.
         self.cell_h_max.clear();
-        self.cell_h_max.resize(ncells, T::zero());
-        for (&c, &(_, _, hk)) in self.cell_of.iter().zip(&self.points) {
-            let m = &mut self.cell_h_max[c as usize];
-            *m = m.max(hk);
+        if tests_gaps(kappa, h_min, self.inv_cell) {
+            self.cell_h_max.resize(ncells, T::zero());
+            for (&c, &(_, _, hk)) in self.cell_of.iter().zip(&self.points) {
+                let m = &mut self.cell_h_max[c as usize];
+                *m = m.max(hk);
+            }
         }
 
         // 3. Lists, in parallel chunks of consecutive particles.

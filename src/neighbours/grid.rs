@@ -2,11 +2,11 @@
 //!
 //! Cells are at least half the search radius R = κ h_max wide, and a query visits the 5^D block
 //! of cells around the particle's cell: the searched volume is (5/2)^D R^D instead of 3^D R^D
-//! with cells of width R (2-D: 6.25 against 9 R², for a disc of 3.14 R²). A cell of the block
-//! is skipped when its box lies beyond the particle's own reach: κ h_i for a gather list,
-//! κ max(h_i, h_max of the cell) for a symmetric one. Where h varies (h_max/h_i = 3.2 in the
-//! dense layer of the 1 : 10 KHI, 2 in a 3-D Sod tube) this skips most of the block; the lists
-//! are the same, in the same order, as without the test.
+//! with cells of width R (2-D: 6.25 against 9 R², for a disc of 3.14 R²). Where the particle's
+//! own reach κ h_i is below 1.75 cells, a cell of the block is skipped when its box lies beyond
+//! that reach: κ h_i for a gather list, κ max(h_i, h_max of the cell) for a symmetric one. Where
+//! h varies (h_max/h_i = 3.2 in the dense layer of the 1 : 10 KHI, 2 in a 3-D Sod tube) this
+//! skips most of the block; the lists are the same, in the same order, as without the test.
 
 use std::cmp::Ordering;
 
@@ -21,6 +21,20 @@ pub(super) const BLOCK: usize = 5;
 /// Cells by which the gap to a cell is shortened before it is compared with the reach: far
 /// more than the rounding of (x − origin)/width at any grid size.
 const SLACK: f64 = 1.0 / 16.0;
+
+/// Reach (κ h_i in cells) below which a query tests the gap to each cell of its block. A cell
+/// at block offset ±2 along an axis lies more than one cell away, so it can be skipped only
+/// when the reach is below 2 cells; at the largest h (a reach of 2 cells, as where h is
+/// uniform) only some corner cells can be, and the test costs more than it saves (M4 shear
+/// scene: force build +20 %).
+const TEST_BELOW: f64 = 1.75;
+
+/// Whether a query of reach `kappa · h` tests the gap to each cell (a reach below
+/// [`TEST_BELOW`] cells of width `1/inv_cell`).
+#[inline(always)]
+pub(super) fn tests_gaps<T: Real>(kappa: T, h: T, inv_cell: T) -> bool {
+    kappa * h * inv_cell < T::c(TEST_BELOW)
+}
 
 /// A grid point: packed entry (real index, image code), position, smoothing length.
 pub(super) type Point<T, const D: usize> = (u32, SVector<T, D>, T);
@@ -86,54 +100,73 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
         let self_entry = pack(i, 0);
         let gather_r2 = (kappa * hi) * (kappa * hi);
         let k2 = kappa * kappa;
-        // The particle in cell units, as the cells are assigned (cell_coord).
-        let t: [T; D] = std::array::from_fn(|a| (xi[a] - self.origin[a]) * self.inv_cell);
-        // A cell is skipped when its gap, in cell units and shortened by SLACK cells (so that
-        // rounding near a cell face cannot skip a cell in reach), is at least the reach.
+        // Per axis and block offset o (the cell c + o − BLOCK/2 along the axis): whether the
+        // cell exists, and the squared gap from the particle to the cell's slab, in cell units
+        // and shortened by SLACK cells (so that rounding near a cell face cannot skip a cell in
+        // reach); 0 for the particle's own slab. The points of cell k have k ≤ t < k + 1 as
+        // computed by cell_coord (or t ≥ k at the top cell).
+        let test = tests_gaps(kappa, hi, self.inv_cell);
+        let mut cell_k = [[0usize; BLOCK]; D];
+        let mut exists = [[false; BLOCK]; D];
+        let mut gap2_axis = [[T::zero(); BLOCK]; D];
+        for axis in 0..D {
+            let t = (xi[axis] - self.origin[axis]) * self.inv_cell;
+            for o in 0..BLOCK {
+                let off = o as isize - (BLOCK / 2) as isize;
+                let k = c[axis] as isize + off;
+                exists[axis][o] = k >= 0 && k < self.dims[axis] as isize;
+                cell_k[axis][o] = k.max(0) as usize;
+                if !test {
+                    continue;
+                }
+                let gap = match off.cmp(&0) {
+                    Ordering::Less => t - T::c((k + 1) as f64),
+                    Ordering::Greater => T::c(k as f64) - t,
+                    Ordering::Equal => T::zero(),
+                } - T::c(SLACK);
+                gap2_axis[axis][o] = if gap > T::zero() {
+                    gap * gap
+                } else {
+                    T::zero()
+                };
+            }
+        }
+        // A cell is skipped when its squared gap is at least the squared reach (cell units).
         let inv2 = self.inv_cell * self.inv_cell;
-        // Iterate over the 5^D block of cells around c.
+        let gather_lim = gather_r2 * inv2;
+        // Iterate over the 5^D block of cells around c (axis 0 fastest).
         let blocks = BLOCK.pow(D as u32);
         for b in 0..blocks {
             let mut bb = b;
             let mut idx = 0usize;
             let mut ok = true;
-            let mut cc = [0usize; D];
             let mut gap2 = T::zero();
-            for axis in 0..D {
-                let off = (bb % BLOCK) as isize - (BLOCK / 2) as isize;
+            let mut o = [0usize; D];
+            for oa in o.iter_mut() {
+                *oa = bb % BLOCK;
                 bb /= BLOCK;
-                let k = c[axis] as isize + off;
-                if k < 0 || k >= self.dims[axis] as isize {
-                    ok = false;
-                    break;
-                }
-                cc[axis] = k as usize;
-                // Gap from the particle to the cell's slab along this axis: the points of cell
-                // k have k ≤ t < k + 1 as computed by cell_coord (or t ≥ k at the top cell).
-                let gap = match off.cmp(&0) {
-                    Ordering::Less => t[axis] - T::c((k + 1) as f64),
-                    Ordering::Greater => T::c(k as f64) - t[axis],
-                    Ordering::Equal => T::zero(),
-                } - T::c(SLACK);
-                if gap > T::zero() {
-                    gap2 += gap * gap;
-                }
+            }
+            for axis in 0..D {
+                ok &= exists[axis][o[axis]];
+                gap2 += gap2_axis[axis][o[axis]];
             }
             if !ok {
                 continue;
             }
             for axis in (0..D).rev() {
-                idx = idx * self.dims[axis] + cc[axis];
+                idx = idx * self.dims[axis] + cell_k[axis][o[axis]];
             }
-            let reach2 = match reach {
-                Reach::Gather => gather_r2,
-                Reach::Symmetric => {
-                    let hm = hi.max(self.cell_h_max[idx]);
-                    k2 * hm * hm
+            if test {
+                let lim = match reach {
+                    Reach::Gather => gather_lim,
+                    Reach::Symmetric => {
+                        let hm = hi.max(self.cell_h_max[idx]);
+                        k2 * hm * hm * inv2
+                    }
+                };
+                if gap2 >= lim {
+                    continue;
                 }
-            };
-            if gap2 >= reach2 * inv2 {
-                continue;
             }
             let (s, e) = (
                 self.cell_start[idx] as usize,
