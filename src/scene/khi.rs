@@ -43,9 +43,6 @@ pub struct Khi {
     pub width: f64,
     pub height: f64,
     pub rows: Rows,
-    /// Shift of the lower lattice along x, in units of its column spacing (0 in the paper's
-    /// set-ups): the same physical set-up on another particle arrangement at the interface.
-    pub lower_shift: f64,
 }
 
 impl Khi {
@@ -64,7 +61,6 @@ impl Khi {
             width: 1.0 / 3.0,
             height: 1.0 / 6.0,
             rows: Rows::Aligned,
-            lower_shift: 0.0,
         }
     }
 
@@ -128,7 +124,6 @@ impl Khi {
         let a0 = self.seed_fraction * self.v_shear();
         let k = 2.0 * std::f64::consts::PI / self.lambda;
         let pts = lay.positions(0.0, self.width, self.height);
-        let lower_dx = self.width / lay.c as f64;
         let n = pts.len();
         let (mut x, mut v, mut u, mut h, mut tag) = (
             Vec::with_capacity(n),
@@ -138,11 +133,6 @@ impl Khi {
             Vec::with_capacity(n),
         );
         for ([px, py], upper) in pts {
-            let px = if upper {
-                px
-            } else {
-                (px + self.lower_shift * lower_dx).rem_euclid(self.width)
-            };
             let rho = if upper { self.rho_u } else { self.rho_l() };
             let vy = if py.abs() < self.seed_halfwidth {
                 a0 * (k * px).sin()
