@@ -25,8 +25,8 @@ const SLACK: f64 = 1.0 / 16.0;
 /// Reach (κ h_i in cells) below which a query tests the gap to each cell of its block. A cell
 /// at block offset ±2 along an axis lies more than one cell away, so it can be skipped only
 /// when the reach is below 2 cells; at the largest h (a reach of 2 cells, as where h is
-/// uniform) only some corner cells can be, and the test costs more than it saves (M4 shear
-/// scene: force build +20 %).
+/// uniform) only some corner cells can be, and where a cell holds one or two points (M4) the
+/// test costs more than the points it saves.
 const TEST_BELOW: f64 = 1.75;
 
 /// Whether a query of reach `kappa · h` tests the gap to each cell (a reach below
