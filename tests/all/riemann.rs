@@ -404,33 +404,79 @@ fn exact_star_satisfies_pressure_equation() {
     qc(5000).quickcheck(prop as fn(Pair) -> TestResult);
 }
 
+/// The condition number of P* in the two-rarefaction closed form (Toro Eq. 4.46),
+/// P* = [n / (c_L P_L^−z + c_R P_R^−z)]^(1/z) with n = c_L + c_R − ½(γ−1)(u_R − u_L): a relative
+/// error δ in the terms of n changes P* by (1/z) δ S / n relative, S = c_L + c_R +
+/// ½(γ−1)(|u_L| + |u_R|). 0 when the solution has a shock (P* ≥ min(P_L, P_R)).
+fn two_rarefaction_condition(l: &State<f64>, r: &State<f64>, g: f64, p_star: f64) -> f64 {
+    let (cl, cr) = (sound(l, g), sound(r, g));
+    let n = cl + cr - 0.5 * (g - 1.0) * (r.u - l.u);
+    if p_star >= l.p.min(r.p) || n <= 0.0 {
+        return 0.0;
+    }
+    let z = (g - 1.0) / (2.0 * g);
+    (cl + cr + 0.5 * (g - 1.0) * (l.u.abs() + r.u.abs())) / (z * n)
+}
+
+/// f32 against f64: within 2e-4 relative, or, for two rarefactions, within 4 ε_f32 times the
+/// condition number of P* (the rounding of the inputs to f32 alone perturbs n by about ε_f32 S).
+fn f32_matches_f64(l: &State<f64>, r: &State<f64>, g: f64) -> Result<(), String> {
+    let a = Exact::default().solve(l, r, g).unwrap();
+    let b = Exact::default()
+        .solve(&to32(l), &to32(r), g as f32)
+        .map_err(|e| e.to_string())?;
+    let vscale = l.u.abs() + r.u.abs() + sound(l, g) + sound(r, g);
+    let pscale = a.p + 1e-3 * l.p.min(r.p);
+    let cond = two_rarefaction_condition(l, r, g, a.p);
+    let p_tol = (2e-4 * pscale).max(4.0 * f32::EPSILON as f64 * cond * a.p);
+    if (b.p as f64 - a.p).abs() <= p_tol && (b.u as f64 - a.u).abs() <= 2e-4 * vscale {
+        Ok(())
+    } else {
+        Err(format!(
+            "{a:?} vs {b:?} (P* tolerance {p_tol:e}, condition {cond:e})"
+        ))
+    }
+}
+
 #[test]
 fn exact_f32_converges_and_matches_f64() {
-    // f32 must converge (to max(tol, ε_f32) or round-off) and agree with f64 to 2e-4 relative on
-    // this wide random set; near-vacuum and 8-decade pressure ratios lose digits in f32.
+    // f32 must converge (to max(tol, ε_f32) or round-off) and agree with f64 on this wide random
+    // set; near-vacuum and 8-decade pressure ratios lose digits in f32.
     fn prop(pair: Pair) -> TestResult {
         let (l, r, g) = (pair.l, pair.r, pair.gamma);
         if is_vacuum(&l, &r, g) {
             return TestResult::discard();
         }
-        let a = Exact::default().solve(&l, &r, g).unwrap();
-        let b = match Exact::default().solve(&to32(&l), &to32(&r), g as f32) {
-            Ok(b) => b,
+        match f32_matches_f64(&l, &r, g) {
+            Ok(()) => TestResult::passed(),
             Err(e) => {
                 eprintln!("{pair:?}: {e}");
-                return TestResult::failed();
+                TestResult::failed()
             }
-        };
-        let vscale = l.u.abs() + r.u.abs() + sound(&l, g) + sound(&r, g);
-        let pscale = a.p + 1e-3 * l.p.min(r.p);
-        let ok =
-            (b.p as f64 - a.p).abs() <= 2e-4 * pscale && (b.u as f64 - a.u).abs() <= 2e-4 * vscale;
-        if !ok {
-            eprintln!("{pair:?}: {a:?} vs {b:?}");
         }
-        TestResult::from_bool(ok)
     }
     qc(5000).quickcheck(prop as fn(Pair) -> TestResult);
+}
+
+/// A drawn pair near vacuum with an 8-decade pressure ratio: n = 0.3 is the difference of terms
+/// of 388, so P* carries a condition number of about 8 × 10^3 and f32 differs from f64 by
+/// 4e-4 relative, beyond a fixed 2e-4 but within 4 ε_f32 times the condition number.
+#[test]
+fn exact_f32_near_vacuum_within_its_condition() {
+    let l = State {
+        rho: 0.01790889224194315,
+        p: 0.00010000000042888989,
+        u: 0.2885633923470003,
+    };
+    let r = State {
+        rho: 0.18053220951386648,
+        p: 9336.986362313017,
+        u: 405.95505620843204,
+    };
+    let g = 2.9122768163476787;
+    let cond = two_rarefaction_condition(&l, &r, g, 3.457e-6);
+    assert!(cond > 1e3, "condition {cond:e}");
+    f32_matches_f64(&l, &r, g).unwrap();
 }
 
 /// Weak and moderate waves around the exact solver's series and fourth-order-start limits:
