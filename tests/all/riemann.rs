@@ -474,7 +474,8 @@ fn exact_f32_near_vacuum_within_its_condition() {
         u: 405.95505620843204,
     };
     let g = 2.9122768163476787;
-    let cond = two_rarefaction_condition(&l, &r, g, 3.457e-6);
+    let p_star = Exact::default().solve(&l, &r, g).unwrap().p;
+    let cond = two_rarefaction_condition(&l, &r, g, p_star);
     assert!(cond > 1e3, "condition {cond:e}");
     f32_matches_f64(&l, &r, g).unwrap();
 }
