@@ -100,12 +100,12 @@ impl<T: Real, const D: usize> GridView<'_, T, D> {
         let self_entry = pack(i, 0);
         let gather_r2 = (kappa * hi) * (kappa * hi);
         let k2 = kappa * kappa;
-        // Per axis and block offset o (the cell c + o − BLOCK/2 along the axis): whether the
-        // cell exists, and the squared gap from the particle to the cell's slab, in cell units
-        // and shortened by SLACK cells (so that rounding near a cell face cannot skip a cell in
-        // reach); 0 for the particle's own slab. The points of cell k have k ≤ t < k + 1 as
-        // computed by cell_coord (or t ≥ k at the top cell).
         let test = tests_gaps(kappa, hi, self.inv_cell);
+        // Per axis and block offset o (the cell c + o − BLOCK/2 along the axis): whether the
+        // cell exists, and (when testing) the squared gap from the particle to the cell's slab,
+        // in cell units and shortened by SLACK cells (so that rounding near a cell face cannot
+        // skip a cell in reach); 0 for the particle's own slab. The points of cell k have
+        // k ≤ t < k + 1 as computed by cell_coord (or t ≥ k at the top cell).
         let mut cell_k = [[0usize; BLOCK]; D];
         let mut exists = [[false; BLOCK]; D];
         let mut gap2_axis = [[T::zero(); BLOCK]; D];
