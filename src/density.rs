@@ -17,7 +17,7 @@ use crate::error::{Error, Quantity, Result, positive};
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, Reach};
 use crate::particles::Particles;
-use crate::real::Real;
+use crate::real::{Real, batch_lanes};
 
 /// How smoothing lengths are set.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -222,9 +222,27 @@ pub fn update_thermo<T: Real, const D: usize>(
 }
 
 /// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included): one shape-function call per
-/// neighbour, W = σ f(q)/h^D, ∂W/∂h = −σ (D f + q f')/h^{D+1}.
-#[inline]
+/// neighbour, W = σ f(q)/h^D, ∂W/∂h = −σ (D f + q f')/h^{D+1}. The shape function is taken in
+/// batches of [`batch_lanes`] neighbours.
+#[inline(always)]
 fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
+    kernel: &K,
+    nb: &Neighbours<T, D>,
+    x: &[SVector<T, D>],
+    m: &[T],
+    i: usize,
+    h: T,
+) -> (T, T) {
+    if batch_lanes::<T>() == 16 {
+        density_sum_in::<T, D, K, 16>(kernel, nb, x, m, i, h)
+    } else {
+        density_sum_in::<T, D, K, 8>(kernel, nb, x, m, i, h)
+    }
+}
+
+/// [`density_sum`] in batches of `LANES`.
+#[inline(always)]
+fn density_sum_in<T: Real, const D: usize, K: Kernel<T>, const LANES: usize>(
     kernel: &K,
     nb: &Neighbours<T, D>,
     x: &[SVector<T, D>],
@@ -240,7 +258,6 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     let support = kernel.support();
     // The neighbours within the support in batches of LANES: the shape function lane by lane
     // ([`Kernel::f_df_batch`]), the sums in list order.
-    const LANES: usize = 8;
     let (mut q, mut mj) = ([T::zero(); LANES], [T::zero(); LANES]);
     let mut n = 0;
     let mut add = |q: &[T; LANES], mj: &[T; LANES], n: usize| {
@@ -270,6 +287,7 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
 
 /// Safeguarded Newton iteration for h_i. Returns (h, ρ, ∂ρ/∂h, clamped): `clamped` when the solution
 /// lies beyond `h_cap`, the largest h the current list can serve.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
     kernel: &K,

@@ -40,7 +40,7 @@ impl Real for f64 {
     const NAME: &'static str = "f64";
     #[inline(always)]
     fn exp_lanes<const N: usize>(x: &[f64; N]) -> [f64; N] {
-        x.map(exp_nonpositive_f64)
+        lanes(x, exp_nonpositive_f64)
     }
 }
 
@@ -60,8 +60,32 @@ impl Real for f32 {
     const NAME: &'static str = "f32";
     #[inline(always)]
     fn exp_lanes<const N: usize>(x: &[f32; N]) -> [f32; N] {
-        x.map(exp_nonpositive_f32)
+        lanes(x, exp_nonpositive_f32)
     }
+}
+
+/// The batch size of the lane loops over neighbours (density sums, gradients): 64 bytes of
+/// lanes, 8 for `f64` and 16 for `f32`, so that a batch fills the same number of vector
+/// registers in both precisions (four of 128 bits). Each register carries an independent
+/// evaluation of the `exp` polynomial, whose Horner chain is bound by latency: with 8 `f32`
+/// lanes half as many chains would run side by side.
+#[inline(always)]
+pub(crate) fn batch_lanes<T>() -> usize {
+    64 / std::mem::size_of::<T>()
+}
+
+/// `f` lane by lane, as a loop inlined into the caller (`<[T; N]>::map` is not always inlined,
+/// which leaves a call per batch).
+#[inline(always)]
+pub(crate) fn lanes<T: Copy, U: Copy + Default, const N: usize>(
+    x: &[T; N],
+    f: impl Fn(T) -> U,
+) -> [U; N] {
+    let mut out = [U::default(); N];
+    for k in 0..N {
+        out[k] = f(x[k]);
+    }
+    out
 }
 
 /// `e^x` for `x ∈ [−708, 0]` (smaller `x` taken as −708; NaN gives NaN), within 2 ulp:

@@ -2,7 +2,7 @@
 
 use super::{Kernel, pow_d};
 use crate::Real;
-use crate::real::poly9;
+use crate::real::{lanes, poly9};
 use std::f64::consts::{FRAC_1_PI, FRAC_2_SQRT_PI};
 
 /// Gaussian kernel, the kernel of Inutsuka (2002) Godunov SPH:
@@ -82,7 +82,7 @@ impl<T: Real> Kernel<T> for Gaussian {
         let d = qi2 - qj2;
         let ej = if qj < three {
             if qi < three && d.abs() <= T::c(1.0 / 16.0) {
-                ei * poly9(d, &EXP_TAYLOR.map(T::c))
+                ei * poly9(d, &lanes(&EXP_TAYLOR, T::c))
             } else {
                 (-qj2).exp()
             }
@@ -100,16 +100,16 @@ impl<T: Real> Kernel<T> for Gaussian {
     #[inline(always)]
     fn dw_dr_inv_h_batch<const D: usize, const N: usize>(&self, r: &[T; N], hinv: T) -> [T; N] {
         const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
-        let (_, df) = self.f_df_batch(&r.map(|r| r * hinv), D);
+        let (_, df) = self.f_df_batch(&lanes(r, |r| r * hinv), D);
         let s: T = self.sigma(D);
         let s = s * pow_d::<T, D>(hinv) * hinv;
-        df.map(|d| s * d)
+        lanes(&df, |d| s * d)
     }
     /// `(f, f')` lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
     #[inline(always)]
     fn f_df_batch<const N: usize>(&self, q: &[T; N], _dim: usize) -> ([T; N], [T; N]) {
         let (three, zero) = (T::c(3.0), T::zero());
-        let e = T::exp_lanes(&q.map(|q| -(q * q)));
+        let e = T::exp_lanes(&lanes(q, |q| -(q * q)));
         let (mut f, mut df) = ([zero; N], [zero; N]);
         for k in 0..N {
             let inside = q[k] < three;

@@ -112,7 +112,7 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
     /// kernels override it to keep the lanes in vector registers.
     #[inline(always)]
     fn dw_dr_inv_h_batch<const D: usize, const N: usize>(&self, r: &[T; N], hinv: T) -> [T; N] {
-        r.map(|r| self.dw_dr_inv_h::<D>(r, hinv))
+        crate::real::lanes(r, |r| self.dw_dr_inv_h::<D>(r, hinv))
     }
 
     /// [`Kernel::f_df`] for a batch of `N` values of q (lane by lane); kernels override it to

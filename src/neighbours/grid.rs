@@ -84,7 +84,7 @@ pub(super) fn cell_index<T: Real, const D: usize>(
 impl<T: Real, const D: usize> GridView<'_, T, D> {
     /// Appends to `out` the entries within reach of particle i (itself excluded), cell by cell
     /// in increasing cell index, and, when `SLOTS`, their grid slots to `slots`.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn query<const SLOTS: bool>(
         &self,

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, Pair, Positioned};
 use crate::particles::Particles;
-use crate::real::Real;
+use crate::real::{Real, batch_lanes};
 
 /// Per-particle gradients.
 #[derive(Clone, Debug, Default)]
@@ -77,51 +77,66 @@ impl<T: Real, const D: usize> Gradients<T, D> {
             .zip(self.v.par_iter_mut())
             .enumerate()
             .for_each(|(i, ((gr, gp), gv))| {
-                let mut sr = SVector::<T, D>::zeros();
-                let mut sp = SVector::<T, D>::zeros();
-                let mut sv = SMatrix::<T, D, D>::zeros();
-                let a = &pk[i];
                 let inv_h = T::one() / h[i];
-                // The pairs in batches of LANES: the kernel derivatives lane by lane
-                // ([`Kernel::dw_dr_inv_h_batch`]), the sums in list order.
-                const LANES: usize = 8;
-                let mut r = [T::one(); LANES];
-                let mut batch = [None; LANES];
-                let mut n = 0;
-                let mut add = |r: &[T; LANES], batch: &[Option<Pair<'_, T, D>>; LANES]| {
-                    let dw = kernel.dw_dr_inv_h_batch::<D, LANES>(r, inv_h);
-                    for (pair, &dw) in batch.iter().zip(&dw) {
-                        let Some(pair) = pair else { break };
-                        if dw == T::zero() {
-                            continue;
-                        }
-                        let b = &pk[pair.j];
-                        let g = pair.xij * (dw / pair.r);
-                        if wanted.rho {
-                            sr += g * b.m;
-                        }
-                        if wanted.p {
-                            sp += g * (b.vol * (b.p - a.p));
-                        }
-                        if wanted.v {
-                            let dv = (pair.image.vector(&b.v) - a.v) * b.vol;
-                            sv += dv * g.transpose();
-                        }
-                    }
+                (*gr, *gp, *gv) = if batch_lanes::<T>() == 16 {
+                    sums::<T, D, K, 16>(kernel, nb, pk, i, inv_h, wanted)
+                } else {
+                    sums::<T, D, K, 8>(kernel, nb, pk, i, inv_h, wanted)
                 };
-                for pair in nb.pairs(i, pk).apart() {
-                    (r[n], batch[n]) = (pair.r, Some(pair));
-                    n += 1;
-                    if n == LANES {
-                        add(&r, &batch);
-                        n = 0;
-                    }
-                }
-                batch[n..].fill(None);
-                add(&r, &batch);
-                *gr = sr;
-                *gp = sp;
-                *gv = sv;
             });
     }
+}
+
+/// The gradient sums of particle i (∇ρ, ∇P, ∇v as wanted), the kernel derivatives in batches of
+/// `LANES` pairs.
+#[inline(always)]
+fn sums<T: Real, const D: usize, K: Kernel<T>, const LANES: usize>(
+    kernel: &K,
+    nb: &Neighbours<T, D>,
+    pk: &[Neighbour<T, D>],
+    i: usize,
+    inv_h: T,
+    wanted: Wanted,
+) -> (SVector<T, D>, SVector<T, D>, SMatrix<T, D, D>) {
+    let mut sr = SVector::<T, D>::zeros();
+    let mut sp = SVector::<T, D>::zeros();
+    let mut sv = SMatrix::<T, D, D>::zeros();
+    let a = &pk[i];
+    // The pairs in batches of LANES: the kernel derivatives lane by lane
+    // ([`Kernel::dw_dr_inv_h_batch`]), the sums in list order.
+    let mut r = [T::one(); LANES];
+    let mut batch = [None; LANES];
+    let mut n = 0;
+    let mut add = |r: &[T; LANES], batch: &[Option<Pair<'_, T, D>>; LANES]| {
+        let dw = kernel.dw_dr_inv_h_batch::<D, LANES>(r, inv_h);
+        for (pair, &dw) in batch.iter().zip(&dw) {
+            let Some(pair) = pair else { break };
+            if dw == T::zero() {
+                continue;
+            }
+            let b = &pk[pair.j];
+            let g = pair.xij * (dw / pair.r);
+            if wanted.rho {
+                sr += g * b.m;
+            }
+            if wanted.p {
+                sp += g * (b.vol * (b.p - a.p));
+            }
+            if wanted.v {
+                let dv = (pair.image.vector(&b.v) - a.v) * b.vol;
+                sv += dv * g.transpose();
+            }
+        }
+    };
+    for pair in nb.pairs(i, pk).apart() {
+        (r[n], batch[n]) = (pair.r, Some(pair));
+        n += 1;
+        if n == LANES {
+            add(&r, &batch);
+            n = 0;
+        }
+    }
+    batch[n..].fill(None);
+    add(&r, &batch);
+    (sr, sp, sv)
 }
