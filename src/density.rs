@@ -17,7 +17,7 @@ use crate::error::{Error, Quantity, Result, positive};
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, Reach};
 use crate::particles::Particles;
-use crate::real::{Real, batch_lanes};
+use crate::real::{Real, with_batch_lanes};
 
 /// How smoothing lengths are set.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -223,7 +223,7 @@ pub fn update_thermo<T: Real, const D: usize>(
 
 /// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included): one shape-function call per
 /// neighbour, W = σ f(q)/h^D, ∂W/∂h = −σ (D f + q f')/h^{D+1}. The shape function is taken in
-/// batches of [`batch_lanes`] neighbours.
+/// batches of 8 neighbours in `f64`, 16 in `f32` (`real::with_batch_lanes`).
 #[inline(always)]
 fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     kernel: &K,
@@ -233,11 +233,9 @@ fn density_sum<T: Real, const D: usize, K: Kernel<T>>(
     i: usize,
     h: T,
 ) -> (T, T) {
-    if batch_lanes::<T>() == 16 {
-        density_sum_in::<T, D, K, 16>(kernel, nb, x, m, i, h)
-    } else {
-        density_sum_in::<T, D, K, 8>(kernel, nb, x, m, i, h)
-    }
+    with_batch_lanes!(T, |LANES| density_sum_in::<T, D, K, LANES>(
+        kernel, nb, x, m, i, h
+    ))
 }
 
 /// [`density_sum`] in batches of `LANES`.

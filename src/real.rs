@@ -64,15 +64,24 @@ impl Real for f32 {
     }
 }
 
-/// The batch size of the lane loops over neighbours (density sums, gradients): 64 bytes of
-/// lanes, 8 for `f64` and 16 for `f32`, so that a batch fills the same number of vector
-/// registers in both precisions (four of 128 bits). Each register carries an independent
-/// evaluation of the `exp` polynomial, whose Horner chain is bound by latency: with 8 `f32`
-/// lanes half as many chains would run side by side.
-#[inline(always)]
-pub(crate) fn batch_lanes<T>() -> usize {
-    64 / std::mem::size_of::<T>()
+/// `$body` with the constant `$lanes` bound to the batch size of the lane loops over
+/// neighbours (density sums, gradients) in precision `$t`: 64 bytes of lanes, 8 for `f64` and
+/// 16 for `f32`, so that a batch fills the same number of vector registers in both precisions
+/// (four of 128 bits). Each register carries an independent evaluation of the `exp` polynomial,
+/// whose Horner chain is bound by latency: with 8 `f32` lanes half as many chains would run
+/// side by side.
+macro_rules! with_batch_lanes {
+    ($t:ty, |$lanes:ident| $body:expr) => {
+        if std::mem::size_of::<$t>() == 4 {
+            const $lanes: usize = 16;
+            $body
+        } else {
+            const $lanes: usize = 8;
+            $body
+        }
+    };
 }
+pub(crate) use with_batch_lanes;
 
 /// `f` lane by lane, as a loop inlined into the caller (`<[T; N]>::map` is not always inlined,
 /// which leaves a call per batch).

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::kernel::Kernel;
 use crate::neighbours::{Neighbours, Pair, Positioned};
 use crate::particles::Particles;
-use crate::real::{Real, batch_lanes};
+use crate::real::{Real, with_batch_lanes};
 
 /// Per-particle gradients.
 #[derive(Clone, Debug, Default)]
@@ -78,11 +78,9 @@ impl<T: Real, const D: usize> Gradients<T, D> {
             .enumerate()
             .for_each(|(i, ((gr, gp), gv))| {
                 let inv_h = T::one() / h[i];
-                (*gr, *gp, *gv) = if batch_lanes::<T>() == 16 {
-                    sums::<T, D, K, 16>(kernel, nb, pk, i, inv_h, wanted)
-                } else {
-                    sums::<T, D, K, 8>(kernel, nb, pk, i, inv_h, wanted)
-                };
+                (*gr, *gp, *gv) = with_batch_lanes!(T, |LANES| sums::<T, D, K, LANES>(
+                    kernel, nb, pk, i, inv_h, wanted
+                ));
             });
     }
 }
