@@ -162,18 +162,23 @@ pub fn exp_nonpositive_f32(x: f32) -> f32 {
     p * f32::from_bits(bits)
 }
 
-/// `c[0] + c[1] x + … + c[8] x⁸`. For `f64` by Estrin's scheme (a shorter dependency chain than
-/// Horner's); for `f32` by Horner's, whose intermediates stay near the coefficients: the powers
-/// `x⁴`, `x⁸` of Estrin's scheme are subnormal in `f32` for `|x| < 2e-5`, and subnormal
-/// arithmetic is slow.
+/// `c[0] + c[1] x + … + c[8] x⁸` by Estrin's scheme (a shorter dependency chain than Horner's).
+/// For `f64` as `(p₀₃ + x⁴ p₄₇) + x⁸ c₈`; for `f32` with `c₈` folded into the top pair,
+/// `p₀₃ + x⁴ (p₄₅ + x² (c₆ + x (c₇ + x c₈)))`, so that the highest power formed is x⁴: x⁸ is
+/// subnormal in `f32` for `|x| < 2e-5`, x⁴ only for `|x| < 3e-10`, and the arguments of the
+/// series of this crate (relative differences of pressures, differences of squared kernel
+/// radii of order one) are zero or well above that (subnormal arithmetic is slow).
 #[inline(always)]
 pub(crate) fn poly9<T: Real>(x: T, c: &[T; 9]) -> T {
     if T::eps() > T::c(1e-10) {
-        let mut acc = c[8];
-        for k in (0..8).rev() {
-            acc = acc * x + c[k];
-        }
-        return acc;
+        let x2 = x * x;
+        let p01 = c[0] + c[1] * x;
+        let p23 = c[2] + c[3] * x;
+        let p45 = c[4] + c[5] * x;
+        let p68 = c[6] + x * (c[7] + c[8] * x);
+        let p03 = p01 + x2 * p23;
+        let p48 = p45 + x2 * p68;
+        return p03 + (x2 * x2) * p48;
     }
     let x2 = x * x;
     let x4 = x2 * x2;

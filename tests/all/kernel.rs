@@ -584,7 +584,7 @@ fn exp_lanes_within_two_ulp() {
     assert!(f32::exp_lanes(&[f32::NAN; N]).iter().all(|e| e.is_nan()));
 }
 
-/// The same for the Gaussian in f32 (the polynomial by Horner's scheme there), over a grid of
+/// The same for the Gaussian in f32 (the f32 form of its polynomial), over a grid of
 /// q_i ∈ [0, 3.6] and h_j/h_i ∈ [0.9, 1.1]: within 8 ε_f32 of two single derivatives.
 #[test]
 fn gaussian_pair_derivative_f32() {
