@@ -170,23 +170,12 @@ pub fn exp_nonpositive_f32(x: f32) -> f32 {
 /// radii of order one) are zero or well above that (subnormal arithmetic is slow).
 #[inline(always)]
 pub(crate) fn poly9<T: Real>(x: T, c: &[T; 9]) -> T {
-    if T::eps() > T::c(1e-10) {
-        let x2 = x * x;
-        let p01 = c[0] + c[1] * x;
-        let p23 = c[2] + c[3] * x;
-        let p45 = c[4] + c[5] * x;
-        let p68 = c[6] + x * (c[7] + c[8] * x);
-        let p03 = p01 + x2 * p23;
-        let p48 = p45 + x2 * p68;
-        return p03 + (x2 * x2) * p48;
-    }
     let x2 = x * x;
     let x4 = x2 * x2;
-    let p01 = c[0] + c[1] * x;
-    let p23 = c[2] + c[3] * x;
+    let p03 = (c[0] + c[1] * x) + x2 * (c[2] + c[3] * x);
     let p45 = c[4] + c[5] * x;
-    let p67 = c[6] + c[7] * x;
-    let p03 = p01 + x2 * p23;
-    let p47 = p45 + x2 * p67;
-    (p03 + x4 * p47) + (x4 * x4) * c[8]
+    if T::eps() > T::c(1e-10) {
+        return p03 + x4 * (p45 + x2 * (c[6] + x * (c[7] + c[8] * x)));
+    }
+    (p03 + x4 * (p45 + x2 * (c[6] + c[7] * x))) + (x4 * x4) * c[8]
 }
