@@ -38,13 +38,23 @@ struct Opts {
     /// Timed steps after one untimed warm-up step.
     #[arg(long, value_name = "K", default_value_t = 20)]
     steps: u64,
+
+    /// Relative skin of the force lists (0: rebuilt at every step; see `RunConfig::skin`).
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    skin: f64,
 }
 
 /// The timed run of `spec` in precision `T`.
 fn run<T: Real>(spec: &SchemeSpec, o: &Opts) -> Result<cost::Cost, String> {
     let scene = gsph::scene::shear_layer::<T>(o.nx, spec.eta(2)).map_err(|e| e.to_string())?;
     let mut sim = spec
-        .simulation(scene, RunConfig::default())
+        .simulation(
+            scene,
+            RunConfig {
+                skin: o.skin,
+                ..RunConfig::default()
+            },
+        )
         .map_err(|e| e.to_string())?;
     cost::timed_steps(sim.as_mut(), o.steps)
 }
@@ -83,7 +93,8 @@ fn real_main() -> Result<(), String> {
     report.emit(
         opts.common.json,
         &format!(
-            "\"scene\":\"shear\",\"scheme\":\"{spec}\",\"precision\":\"{precision}\",\"nx\":{nx}"
+            "\"scene\":\"shear\",\"scheme\":\"{spec}\",\"precision\":\"{precision}\",\"nx\":{nx},\"skin\":{}",
+            opts.skin
         ),
         &format!(
             "{} (2-D shear, {precision}, {} threads), N = {} ({nx}^2)",

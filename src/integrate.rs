@@ -43,10 +43,15 @@ pub struct RunConfig {
     pub dt_min: f64,
     /// Reorder particles by grid cell every this many steps (0: never).
     pub sort_every: u64,
+    /// Relative skin s of the force lists (0: rebuilt at every step). With s > 0 they are
+    /// searched to (1 + s) times the force reach and kept across steps until a particle has
+    /// moved or h has grown too far ([`Neighbours::build_kept`]); every step sees the same
+    /// pairs, each particle's in the order of the last build.
+    pub skin: f64,
 }
 
 impl RunConfig {
-    /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`
+    /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`, `skin`
     /// (`dt_max` may be infinite), none NaN; a violation is an [`Error::InvalidParameter`]
     /// naming the field.
     #[allow(
@@ -55,6 +60,13 @@ impl RunConfig {
     )]
     pub fn validate(&self) -> Result<()> {
         crate::error::positive("force_factor", self.force_factor)?;
+        if !(self.skin >= 0.0 && self.skin.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "skin",
+                value: self.skin,
+                reason: "must be finite and non-negative",
+            });
+        }
         if !(self.dt_min >= 0.0 && self.dt_min.is_finite()) {
             return Err(Error::InvalidParameter {
                 name: "dt_min",
@@ -80,6 +92,7 @@ impl Default for RunConfig {
             dt_max: f64::INFINITY,
             dt_min: 1e-12,
             sort_every: 50,
+            skin: 0.0,
         }
     }
 }
@@ -161,6 +174,8 @@ pub struct Simulation<T: Real, const D: usize, S: ForceScheme<T, D>> {
     timings: Timings,
     /// The cell order of a resumed state, used by the first sort until lists are built.
     resumed_order: Option<Vec<u32>>,
+    /// Force-list searches so far ([`Simulation::force_list_builds`]).
+    force_builds: u64,
 }
 
 impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
@@ -198,6 +213,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             half_u: Vec::new(),
             timings: Timings::default(),
             resumed_order: None,
+            force_builds: 0,
         })
     }
 
@@ -299,6 +315,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             if sim.scheme.uses_reverse() {
                 sim.nb_force.compute_reverse();
             }
+            sim.force_builds += 1;
             sim.evaluated = true;
         }
         Ok(sim)
@@ -417,6 +434,12 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         (self.nb_density.mean_count(), self.nb_force.mean_count())
     }
 
+    /// Searches of the force lists since the simulation was created: one per evaluation, or
+    /// fewer with a skin ([`RunConfig::skin`]).
+    pub fn force_list_builds(&self) -> u64 {
+        self.force_builds
+    }
+
     /// Density, gradients and force lists at the current positions (no forces).
     fn prepare(&mut self) -> Result<()> {
         // The force lists built below give the cell order from now on.
@@ -441,15 +464,21 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
                     .gradients(&ctx, &self.particles, &self.nb_density, &mut self.workspace)
             })?;
         }
+        let skin = self.config.skin;
         timed(&mut tm.force_build, || -> Result<()> {
-            self.nb_force.build(
-                &self.domain,
-                &self.particles.x,
-                &self.particles.h,
-                self.scheme.force_reach(),
-                Reach::Symmetric,
-            )?;
-            if self.scheme.uses_reverse() {
+            let (x, h) = (&self.particles.x, &self.particles.h);
+            let (reach, reverse) = (self.scheme.force_reach(), self.scheme.uses_reverse());
+            if skin > 0.0 {
+                let rebuilt =
+                    self.nb_force
+                        .build_kept(&self.domain, x, h, reach, T::c(skin), reverse)?;
+                self.force_builds += u64::from(rebuilt);
+                return Ok(());
+            }
+            self.nb_force
+                .build(&self.domain, x, h, reach, Reach::Symmetric)?;
+            self.force_builds += 1;
+            if reverse {
                 self.nb_force.compute_reverse();
             }
             Ok(())
@@ -815,6 +844,8 @@ pub trait DynSimulation<T: Real, const D: usize>: Send {
     fn reset_timings(&mut self);
     /// [`Simulation::neighbour_counts`].
     fn neighbour_counts(&self) -> (f64, f64);
+    /// [`Simulation::force_list_builds`].
+    fn force_list_builds(&self) -> u64;
     /// [`ForceScheme::name`] of the scheme.
     fn scheme_name(&self) -> String;
     /// [`ForceScheme::eta`] of the scheme.
@@ -873,6 +904,9 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> DynSimulation<T, D> for Simu
     }
     fn neighbour_counts(&self) -> (f64, f64) {
         Simulation::neighbour_counts(self)
+    }
+    fn force_list_builds(&self) -> u64 {
+        Simulation::force_list_builds(self)
     }
     fn scheme_name(&self) -> String {
         self.scheme.name()

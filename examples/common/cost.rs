@@ -17,6 +17,8 @@ pub struct Cost {
     pub warmup: f64,
     pub t_end: f64,
     pub neighbours: (f64, f64),
+    /// Force-list searches during the timed steps.
+    pub force_builds: u64,
     pub threads: usize,
     /// Wall-clock seconds per phase of the timed steps.
     pub timings: gsph::Timings,
@@ -34,6 +36,7 @@ pub fn timed_steps<T: Real, const D: usize>(
     sim.advance(f64::INFINITY).map_err(|e| e.to_string())?;
     let warmup = t0.elapsed().as_secs_f64();
     sim.reset_timings();
+    let builds = sim.force_list_builds();
     let before = task_times();
     let start = Instant::now();
     for _ in 0..steps {
@@ -52,6 +55,7 @@ pub fn timed_steps<T: Real, const D: usize>(
         warmup,
         t_end: sim.time(),
         neighbours: sim.neighbour_counts(),
+        force_builds: sim.force_list_builds() - builds,
         threads: rayon::current_num_threads(),
         timings: sim.timings(),
         cpu,
@@ -85,7 +89,7 @@ impl Cost {
             .collect::<Vec<_>>()
             .join(",");
         format!(
-            "\"name\":\"{}\",\"threads\":{},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{pps:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2}{cpu},\"us_per_particle_step_by_phase\":{{{phases}}}",
+            "\"name\":\"{}\",\"threads\":{},\"n\":{},\"steps\":{},\"t_end\":{:e},\"warmup_s\":{:.6},\"wall_s\":{:.6},\"particle_steps_per_s\":{pps:.1},\"us_per_particle_step\":{:.4},\"neighbours_density\":{:.2},\"neighbours_force\":{:.2},\"force_list_builds\":{}{cpu},\"us_per_particle_step_by_phase\":{{{phases}}}",
             self.name,
             self.threads,
             self.n,
@@ -95,7 +99,8 @@ impl Cost {
             self.wall,
             1e6 / pps,
             self.neighbours.0,
-            self.neighbours.1
+            self.neighbours.1,
+            self.force_builds
         )
     }
 
@@ -137,10 +142,11 @@ impl Cost {
             text.join(", ")
         );
         println!(
-            "mean neighbours: density (gather list, with the {} search margin) {:.1}, force {:.1}",
+            "mean neighbours: density (gather list, with the {} search margin) {:.1}, force {:.1}; force-list searches in the timed steps: {}",
             gsph::density::MARGIN,
             self.neighbours.0,
-            self.neighbours.1
+            self.neighbours.1,
+            self.force_builds
         );
     }
 }

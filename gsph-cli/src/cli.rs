@@ -141,6 +141,11 @@ pub struct RunArgs {
     /// Reorder the particles by grid cell every this many steps, 0 for never [default: 50].
     #[arg(long, value_name = "K")]
     pub sort_every: Option<u64>,
+
+    /// Relative skin of the force lists, kept across steps until a particle has moved too far;
+    /// 0 rebuilds them at every step [default: 0]. Same pairs, sums in another order.
+    #[arg(long, value_name = "S")]
+    pub skin: Option<f64>,
 }
 
 /// `rho,u,P` as three numbers.
@@ -180,6 +185,7 @@ impl RunArgs {
             dt_max: self.dt_max,
             dt_min: self.dt_min,
             sort_every: self.sort_every,
+            skin: self.skin,
         }
     }
 }

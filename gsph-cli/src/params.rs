@@ -238,6 +238,8 @@ pub struct Params {
     pub dt_min: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sort_every: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skin: Option<f64>,
 }
 
 /// A parameter that is missing, out of range or not meant for the scene; `key` names it.
@@ -348,6 +350,7 @@ impl Params {
                 dt_max,
                 dt_min,
                 sort_every,
+                skin,
             ]
         )
     }
@@ -559,6 +562,7 @@ impl Params {
             dt_max: self.dt_max.unwrap_or(defaults.dt_max),
             dt_min: self.dt_min.unwrap_or(defaults.dt_min),
             sort_every: self.sort_every.unwrap_or(defaults.sort_every),
+            skin: self.skin.unwrap_or(defaults.skin),
         };
         config.validate().map_err(|e| match e {
             gsph::Error::InvalidParameter {
@@ -674,6 +678,7 @@ impl Resolved {
             dt_max: Some(self.config.dt_max),
             dt_min: Some(self.config.dt_min),
             sort_every: Some(self.config.sort_every),
+            skin: Some(self.config.skin),
         }
     }
 
@@ -712,7 +717,8 @@ impl Resolved {
             force_factor,
             dt_max,
             dt_min,
-            sort_every
+            sort_every,
+            skin
         );
         None
     }

@@ -25,6 +25,7 @@
 
 mod build;
 mod grid;
+mod kept;
 mod pairs;
 mod reverse;
 
@@ -91,6 +92,8 @@ pub struct Neighbours<T: Real, const D: usize> {
     cursors: Vec<Vec<u32>>,
     generation: u64,
     reverse_generation: u64,
+    /// The master list of [`Neighbours::build_kept`].
+    kept: kept::Kept<T, D>,
 }
 
 impl<T: Real, const D: usize> Default for Neighbours<T, D> {
@@ -121,6 +124,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             cursors: Vec::new(),
             generation: 1,
             reverse_generation: 0,
+            kept: kept::Kept::default(),
         }
     }
 

@@ -61,33 +61,48 @@ pub struct Pairs<'a, T: Real, const D: usize, P> {
     images: &'a [Image<T, D>],
     x: &'a [P],
     xi: SVector<T, D>,
+    /// Lists kept with a skin: κ², h_i and every h_j, for the reach test
+    /// r² < κ² max(h_i, h_j)² (see [`Neighbours::build_kept`]).
+    cut: Option<(T, T, &'a [T])>,
 }
 
 impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Iterator for Pairs<'a, T, D, P> {
     type Item = Pair<'a, T, D>;
 
     #[inline(always)]
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "a NaN distance fails the reach test, as in the build"
+    )]
     fn next(&mut self) -> Option<Pair<'a, T, D>> {
-        let &e = self.entries.next()?;
-        let (j, code) = unpack(e);
-        let image = &self.images[code];
-        let xij = self.xi - image.point(self.x[j].position());
-        let r = xij.norm();
-        let entry = self.entry;
-        self.entry += 1;
-        Some(Pair {
-            j,
-            image,
-            xij,
-            r,
-            entry,
-            code,
-        })
+        loop {
+            let &e = self.entries.next()?;
+            let (j, code) = unpack(e);
+            let image = &self.images[code];
+            let xij = self.xi - image.point(self.x[j].position());
+            let entry = self.entry;
+            self.entry += 1;
+            if let Some((k2, hi, h)) = self.cut {
+                let hm = hi.max(h[j]);
+                if !(xij.norm_squared() < k2 * hm * hm) {
+                    continue;
+                }
+            }
+            return Some(Pair {
+                j,
+                image,
+                xij,
+                r: xij.norm(),
+                entry,
+                code,
+            });
+        }
     }
 
     #[inline]
     fn size_hint(&self) -> (usize, Option<usize>) {
-        self.entries.size_hint()
+        let (lo, hi) = self.entries.size_hint();
+        (if self.cut.is_some() { 0 } else { lo }, hi)
     }
 }
 
@@ -106,7 +121,9 @@ impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Pairs<'a, T, D, P> {
 impl<T: Real, const D: usize> Neighbours<T, D> {
     /// The neighbour pairs of particle i, with positions read from `x[k].position()` (the
     /// positions the lists were built for, or records holding them). Every entry is yielded,
-    /// including a coincident mirror image (r = 0); [`Pairs::apart`] skips those.
+    /// including a coincident mirror image (r = 0; [`Pairs::apart`] skips those), except, in
+    /// lists kept with a skin ([`Neighbours::build_kept`]), the entries beyond the current
+    /// reach.
     ///
     /// ```
     /// # use gsph::nalgebra::{SVector, Vector2};
@@ -131,6 +148,11 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             images: &self.images,
             x,
             xi: *x[i].position(),
+            cut: self
+                .kept
+                .cut
+                .as_ref()
+                .map(|(k2, h)| (*k2, h[i], h.as_slice())),
         }
     }
 }

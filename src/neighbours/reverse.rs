@@ -14,7 +14,7 @@ pub const NO_REVERSE: u32 = u32::MAX;
 /// The reverse index's storage: written concurrently by [`Neighbours::compute_reverse`] (every
 /// element by exactly one thread), read through [`Reverse`].
 #[derive(Debug, Default)]
-pub(super) struct ReverseIndex(Vec<AtomicU32>);
+pub(super) struct ReverseIndex(pub(super) Vec<AtomicU32>);
 
 impl Clone for ReverseIndex {
     fn clone(&self) -> Self {

@@ -184,6 +184,7 @@ impl<const D: usize> Glass<D> {
         let scheme = StandardSph::new(CubicSpline, config.eta);
         let run = RunConfig {
             sort_every: 0,
+            skin: 0.0,
             ..RunConfig::default()
         };
         let mut sim = Simulation::new(scheme, domain, eos, particles, run)?;

@@ -251,3 +251,89 @@ fn search_margin_is_not_part_of_the_checked_support() {
         "{err}"
     );
 }
+
+/// Kept lists (skin s) over a random walk: at every step the pair view yields exactly the pairs
+/// of a fresh build, with the same images and bit-identical separations, although the list is
+/// rebuilt only now and then; shared pairs stay shared consistently from both sides.
+fn kept_agrees<const D: usize>(seed: u64, n: usize) -> TestResult {
+    let mut rng = Rng(seed);
+    let bc: [Boundary; D] = std::array::from_fn(|_| KINDS[(rng.next_u64() % 3) as usize]);
+    let lo = SVector::<f64, D>::from_fn(|_, _| rng.range(-1.0, 0.0));
+    let hi = lo + SVector::<f64, D>::from_fn(|_, _| rng.range(1.5, 3.0));
+    let domain = Domain::new(lo, hi, bc).unwrap();
+    let mut x: Vec<SVector<f64, D>> = (0..n)
+        .map(|_| SVector::from_fn(|a, _| rng.range(lo[a], hi[a])))
+        .collect();
+    let mut h: Vec<f64> = (0..n).map(|_| rng.range(0.1, 0.3)).collect();
+    // Large steady velocities, so that particles cross periodic faces and mirror walls.
+    let mut v: Vec<SVector<f64, D>> = (0..n)
+        .map(|_| SVector::from_fn(|_, _| rng.range(-1.0, 1.0)))
+        .collect();
+    let (kappa, skin) = (2.0, 0.25);
+    let (mut kept, mut fresh) = (Neighbours::new(), Neighbours::new());
+    let steps = 40;
+    for step in 0..steps {
+        kept.build_kept(&domain, &x, &h, kappa, skin, true).unwrap();
+        fresh
+            .build(&domain, &x, &h, kappa, Reach::Symmetric)
+            .unwrap();
+        let once = PairOnce::new(&kept);
+        for i in 0..n {
+            let key = |p: gsph::neighbours::Pair<'_, f64, D>| {
+                (
+                    p.j,
+                    p.is_real(),
+                    p.xij.iter().map(|c| c.to_bits()).collect::<Vec<_>>(),
+                    p.r.to_bits(),
+                )
+            };
+            let mut a: Vec<_> = kept.pairs(i, &x).map(key).collect();
+            let mut b: Vec<_> = fresh.pairs(i, &x).map(key).collect();
+            a.sort();
+            b.sort();
+            if a != b {
+                return TestResult::error(format!(
+                    "D={D} bc={bc:?} step {step} particle {i}: kept {} pairs, fresh {}",
+                    a.len(),
+                    b.len()
+                ));
+            }
+            for pair in kept.pairs(i, &x) {
+                if once.owns(i, &pair) {
+                    continue;
+                }
+                // Not owned: the owner j lists i through the reverse entry and solves it.
+                let r = kept.reverse().get(pair.entry) as usize;
+                let back = kept.pairs(pair.j, &x).find(|q| q.entry == r);
+                if !back.is_some_and(|q| q.j == i && q.is_real() && once.owns(pair.j, &q)) {
+                    return TestResult::error(format!("step {step}: shared pair {i} not solved"));
+                }
+            }
+        }
+        // Drift 0.004 per step in each component at most, h within ±1 % of its start, walls
+        // and periodic faces applied as the integrator does.
+        for ((xi, vi), hi) in x.iter_mut().zip(&mut v).zip(&mut h) {
+            *xi += *vi * 0.004;
+            domain.enforce(xi, vi);
+            *hi *= 1.0 + 0.01 * rng.range(-1.0, 1.0) / steps as f64;
+        }
+    }
+    let (builds, calls) = kept.kept_counts();
+    if calls != steps || builds * 3 > calls {
+        return TestResult::error(format!("{builds} builds in {calls} calls"));
+    }
+    TestResult::passed()
+}
+
+#[test]
+fn kept_lists_yield_the_pairs_of_a_fresh_build() {
+    QuickCheck::new()
+        .tests(20)
+        .quickcheck((|s| kept_agrees::<1>(s, 30)) as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(20)
+        .quickcheck((|s| kept_agrees::<2>(s, 120)) as fn(u64) -> TestResult);
+    QuickCheck::new()
+        .tests(10)
+        .quickcheck((|s| kept_agrees::<3>(s, 250)) as fn(u64) -> TestResult);
+}

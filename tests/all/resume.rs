@@ -42,6 +42,7 @@ const CONFIG: RunConfig = RunConfig {
     dt_max: f64::INFINITY,
     dt_min: 1e-12,
     sort_every: 4,
+    skin: 0.0,
 };
 
 fn steps<S: ForceScheme<f64, 2>>(sim: &mut Simulation<f64, 2, S>, k: usize) {

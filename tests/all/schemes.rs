@@ -60,6 +60,7 @@ macro_rules! for_each_scheme {
 fn no_sort() -> RunConfig {
     RunConfig {
         sort_every: 0,
+        skin: 0.0,
         ..RunConfig::default()
     }
 }
@@ -540,4 +541,64 @@ fn edited_state_steps_like_a_fresh_simulation() {
         Gsph::i02(Gaussian, Linear, Exact::default(), Order::Second, 1.5),
         1.5,
     );
+}
+
+/// Force lists kept with a skin give the run of lists rebuilt at every step, up to the order of
+/// the pair sums: every scheme, 2-D random periodic box (velocities up to 0.3, particles
+/// crossing the periodic faces), 30 steps. Bound: positions and velocities within 1e-13 of
+/// the box and of the velocity scale (round-off of the same sums taken in another order,
+/// ~500 ε as for momentum in `conservation_in_periodic_box`), momentum to round-off,
+/// bit-identical on one and two threads, and the lists kept for most steps.
+#[test]
+fn kept_force_lists_reproduce_the_rebuilt_run() {
+    let steps = 30;
+    for_each_scheme!(|s, eta| {
+        let name = ForceScheme::<f64, 2>::name(&s);
+        let run = |skin: f64, threads: usize| {
+            let (domain, eos, p) = random_box::<2>(7, 16, 0.3, eta);
+            let config = RunConfig { skin, ..no_sort() };
+            let mut sim = Simulation::new(s, domain, eos, p, config).unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                for _ in 0..steps {
+                    sim.advance(f64::INFINITY).unwrap();
+                }
+            });
+            (sim.particles().clone(), sim.force_list_builds())
+        };
+        let (rebuilt, n0) = run(0.0, 1);
+        let (kept, n1) = run(0.15, 1);
+        let (kept2, _) = run(0.15, 2);
+        // One search per force evaluation (a KDK run evaluates once more at the start).
+        assert!(n0 == steps || n0 == steps + 1, "{name}: {n0} searches");
+        assert!(n1 * 3 <= n0, "{name}: {n1} builds in {n0} evaluations");
+        assert!(
+            kept.x == kept2.x && kept.v == kept2.v && kept.u == kept2.u,
+            "{name}"
+        );
+        let vscale = rebuilt.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let unit = Domain::uniform(SVector::zeros(), SVector::repeat(1.0), Boundary::Periodic);
+        let unit = unit.unwrap();
+        let dx = (0..kept.len())
+            .map(|i| unit.separation(&kept.x[i], &rebuilt.x[i]).norm())
+            .fold(0.0, f64::max);
+        let dv = (0..kept.len())
+            .map(|i| (kept.v[i] - rebuilt.v[i]).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            dx < 1e-13 && dv < 1e-13 * vscale,
+            "{name}: |dx| {dx:e}, |dv| {dv:e}"
+        );
+        let (t0, t1) = (totals(&rebuilt), totals(&kept));
+        let scale: f64 = (0..kept.len()).map(|i| kept.m[i] * kept.v[i].norm()).sum();
+        assert!(
+            (t1.momentum - t0.momentum).norm() < 1e-13 * scale,
+            "{name}: momentum {:?} against {:?}",
+            t1.momentum,
+            t0.momentum
+        );
+    });
 }

@@ -302,6 +302,21 @@ fn run_config_is_validated() {
         ),
         (RunConfig { dt_max: 1e-12, ..d }, "dt_max"),
         (RunConfig { dt_max: 1e-13, ..d }, "dt_max"),
+        (RunConfig { skin: -0.1, ..d }, "skin"),
+        (
+            RunConfig {
+                skin: f64::NAN,
+                ..d
+            },
+            "skin",
+        ),
+        (
+            RunConfig {
+                skin: f64::INFINITY,
+                ..d
+            },
+            "skin",
+        ),
         (
             RunConfig {
                 dt_max: f64::NAN,

@@ -110,6 +110,7 @@ pub fn max_force(spec: &SchemeSpec, n: usize) -> Result<f64> {
     let eos = IdealGas::new(GAMMA)?;
     let config = RunConfig {
         sort_every: 0,
+        skin: 0.0,
         ..RunConfig::default()
     };
     let mut sim = spec.simulation(scene(n, spec.eta(1))?, config)?;

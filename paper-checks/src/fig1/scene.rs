@@ -91,6 +91,7 @@ fn evaluate<const D: usize>(spec: &SchemeSpec, case: &Case) -> Result<Raw<D>> {
     let scene = step(case).scene::<f64, D>(eta)?;
     let config = RunConfig {
         sort_every: 0,
+        skin: 0.0,
         ..RunConfig::default()
     };
     let mut sim = spec.simulation(scene, config)?;

@@ -342,6 +342,7 @@ fn with_h<S: ForceScheme<f64, 2>>(
                 sc.particles.clone(),
                 RunConfig {
                     sort_every: 0,
+                    skin: 0.0,
                     ..RunConfig::default()
                 },
             )?;

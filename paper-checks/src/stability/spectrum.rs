@@ -351,6 +351,7 @@ pub fn evaluated_at_rest<S: ForceScheme<f64, 2>>(
 ) -> Result<(Simulation<f64, 2, S>, f64)> {
     let config = RunConfig {
         sort_every: 0,
+        skin: 0.0,
         ..RunConfig::default()
     };
     let mut sim = Simulation::new(scheme, domain, eos, particles, config)?;
