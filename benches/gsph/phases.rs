@@ -14,7 +14,8 @@
 //!   as in the driver) with a `Ctx` of the scheme's Courant step, every
 //!   scheme × Riemann solver × interpolant at N = 10^4, the exact/linear variants at 10^5
 //!   (all of them with `GSPH_BENCH_FULL=1`);
-//! - `phases/step/n{N}`: `Simulation::advance` on 1 and 2 threads (a 1- or 2-thread rayon pool);
+//! - `phases/step/n{N}`: `Simulation::advance` on 1 and 2 threads (a 1- or 2-thread rayon pool),
+//!   and on one thread with force lists kept across steps (`RunConfig::skin` = 0.1, `…/skin0.1`);
 //! - `phases/riemann_shear`: the solvers alone on the first-order pair states of the shear
 //!   scene (throughput = solves), to split the force loop into Riemann solves and the rest.
 //!
@@ -321,12 +322,12 @@ fn phase_threads<T: Real>(large: bool) -> &'static [usize] {
 // Visitors registering the force and step benchmarks of one concrete scheme
 
 /// Which benchmark a [`Register`] adds.
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq)]
 enum Phase {
     /// `ForceScheme::forces` on prepared lists and workspace.
     Force,
-    /// `Simulation::advance`.
-    Step,
+    /// `Simulation::advance` with force lists of this relative skin (`RunConfig::skin`).
+    Step(f64),
 }
 
 /// Registers the force or step benchmark of one concrete scheme.
@@ -345,7 +346,7 @@ impl<T: Real, M: Measurement> SchemeVisitor<T, 2> for Register<'_, '_, '_, T, M>
     fn visit<S: ForceScheme<T, 2>>(self, scheme: S) {
         match self.phase {
             Phase::Force => self.force(scheme),
-            Phase::Step => self.step(scheme),
+            Phase::Step(skin) => self.step(scheme, skin),
         }
     }
 }
@@ -399,7 +400,7 @@ impl<T: Real, M: Measurement> Register<'_, '_, '_, T, M> {
         });
     }
 
-    fn step<S: ForceScheme<T, 2>>(self, scheme: S) {
+    fn step<S: ForceScheme<T, 2>>(self, scheme: S, skin: f64) {
         let (scenes, kind, k, pool) = (self.scenes, self.kind, self.k, self.pool);
         let mut scheme = Some(scheme);
         let mut sim: Option<Simulation<T, 2, S>> = None;
@@ -411,7 +412,10 @@ impl<T: Real, M: Measurement> Register<'_, '_, '_, T, M> {
                     p.domain,
                     p.eos,
                     p.particles.clone(),
-                    RunConfig::default(),
+                    RunConfig {
+                        skin,
+                        ..RunConfig::default()
+                    },
                 )
                 .expect("simulation")
             });
@@ -679,13 +683,19 @@ fn bench_step<T: Real, M: Measurement>(
     } else {
         &[Family::Sph, Family::Cw03, Family::Gsph1, Family::Gsph2]
     };
+    // The default lists on 1 and 2 threads, and lists kept with a skin of 0.1 on one.
     for &family in families {
         let s = SchemeSpec::of(family);
-        for t in [1, 2] {
+        for (t, skin) in [(1, 0.0), (2, 0.0), (1, 0.1)] {
+            let kept = if skin > 0.0 {
+                format!("/skin{skin}")
+            } else {
+                String::new()
+            };
             s.visit::<T, 2, _>(Register {
-                phase: Phase::Step,
+                phase: Phase::Step(skin),
                 g: &mut g,
-                id: format!("{s}/{}/t{t}", T::NAME),
+                id: format!("{s}/{}/t{t}{kept}", T::NAME),
                 scenes,
                 kind: Kind::of(family),
                 k,
