@@ -51,9 +51,9 @@ pub struct RunConfig {
 }
 
 impl RunConfig {
-    /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`, `skin`
-    /// (`dt_max` may be infinite), none NaN; a violation is an [`Error::InvalidParameter`]
-    /// naming the field.
+    /// Checks the parameters: `force_factor` finite and positive, `0 ≤ dt_min < dt_max`
+    /// (`dt_max` may be infinite), `skin` finite and non-negative, none NaN; a violation is an
+    /// [`Error::InvalidParameter`] naming the field.
     #[allow(
         clippy::neg_cmp_op_on_partial_ord,
         reason = "`!(a > b)` is true for NaN, which must fail the check"

@@ -45,7 +45,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 (lo.min(b), hi.max(b))
             });
         domain.check_support(support * h_max)?;
-        // A master list of `build_kept` does not survive a build of its own arrays.
+        // A list kept by `build_kept` does not survive a new build of its arrays.
         self.kept.clear();
         let kappa = support * margin;
         let radius = kappa * h_max;
