@@ -145,9 +145,12 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         crate::error::positive("skin", skin.to_f64())?;
         let n = x.len();
         let key = (*domain, kappa, skin, reverse);
-        let rebuild = self.kept.key != Some(key)
-            || self.kept.x.len() != n
-            || !self.kept_valid(domain, x, h, kappa, skin);
+        let moves = if self.kept.key == Some(key) && self.kept.x.len() == n {
+            self.kept_moves(domain, x, h, kappa, skin)
+        } else {
+            None
+        };
+        let rebuild = moves.is_none();
         if rebuild {
             self.build_with_margin(domain, x, h, kappa, T::one() + skin, Reach::Symmetric)?;
             if reverse {
@@ -170,8 +173,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             k.wrap.clear();
             k.wrap.resize(n, [0; D]);
             k.builds += 1;
-        } else {
-            self.apply_wraps(domain, x);
+        } else if let Some(moves) = moves {
+            self.apply_wraps(moves);
         }
         let k = &mut self.kept;
         k.calls += 1;
@@ -186,19 +189,21 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         (self.kept.builds, self.kept.calls)
     }
 
-    /// Whether the kept list still holds every pair in reach (the rule of the module `kept`).
+    /// The particles whose periodic wrap changed since the codes were last moved, with the
+    /// change, or `None` when the kept list may miss a pair in reach (the rule of the module
+    /// `kept`).
     #[allow(
         clippy::neg_cmp_op_on_partial_ord,
         reason = "`!(a > b)` is true for NaN, which must fail the check"
     )]
-    fn kept_valid(
+    fn kept_moves(
         &self,
         domain: &Domain<T, D>,
         x: &[SVector<T, D>],
         h: &[T],
         kappa: T,
         skin: T,
-    ) -> bool {
+    ) -> Option<Vec<(usize, [i8; D])>> {
         let k = &self.kept;
         let g = h
             .par_iter()
@@ -208,37 +213,30 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         let room = T::one() + skin - g;
         // `!(room > 0)` also catches a NaN ratio.
         if !(room > T::zero()) {
-            return false;
+            return None;
         }
         let half = T::c(0.5) * kappa * room;
         x.par_iter()
             .zip(k.x.par_iter())
-            .zip(k.h.par_iter())
-            .all(|((xi, xb), &hb)| displacement(domain, xb, xi).0 <= half * hb)
+            .zip(k.h.par_iter().zip(k.wrap.par_iter()))
+            .enumerate()
+            .filter_map(|(i, ((xi, xb), (&hb, applied)))| {
+                let (d, w) = displacement(domain, xb, xi);
+                if !(d <= half * hb) {
+                    return Some(Err(()));
+                }
+                (w != *applied).then(|| Ok((i, std::array::from_fn(|a| w[a] - applied[a]))))
+            })
+            .collect::<Result<Vec<_>, ()>>()
+            .ok()
     }
 
-    /// Moves the image codes of the kept list to the current wraps of the particles.
-    fn apply_wraps(&mut self, domain: &Domain<T, D>, x: &[SVector<T, D>]) {
+    /// Moves the image codes of the kept list by the wrap changes `moves` (particle, change).
+    fn apply_wraps(&mut self, moves: Vec<(usize, [i8; D])>) {
         let far = self.images.len() - 1;
         let k = &mut self.kept;
-        let changed: Vec<(usize, [i8; D])> = x
-            .par_iter()
-            .zip(k.x.par_iter())
-            .zip(k.wrap.par_iter())
-            .enumerate()
-            .filter_map(|(i, ((xi, xb), applied))| {
-                let w = displacement(domain, xb, xi).1;
-                (w != *applied).then(|| {
-                    let mut delta = [0i8; D];
-                    for a in 0..D {
-                        delta[a] = w[a] - applied[a];
-                    }
-                    (i, delta)
-                })
-            })
-            .collect();
         let mut others: Vec<usize> = Vec::new();
-        for (i, delta) in changed {
+        for (i, delta) in moves {
             let minus = delta.map(|d| -d);
             others.clear();
             for e in &mut self.entries[self.offsets[i]..self.offsets[i + 1]] {
