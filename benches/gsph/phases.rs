@@ -17,7 +17,9 @@
 //! - `phases/step/n{N}`: `Simulation::advance` on 1 and 2 threads (a 1- or 2-thread rayon pool),
 //!   and on one thread with force lists kept across steps (`RunConfig::skin` = 0.1, `…/skin0.1`);
 //! - `phases/riemann_shear`: the solvers alone on the first-order pair states of the shear
-//!   scene (throughput = solves), to split the force loop into Riemann solves and the rest.
+//!   scene (throughput = solves), to split the force loop into Riemann solves and the rest;
+//!   `…/lanes8/…` the same states in batches of 8 (`RiemannSolver::solve_lanes`, as the force
+//!   loop calls them).
 //!
 //! The phase groups run on a 1-thread pool (`t1`); at N = 10^5 in f64 the phases of the
 //! reference scheme (gsph2/exact/linear) also run on 2 threads (`t2`).
@@ -44,7 +46,9 @@ use gsph::density::{HMode, compute_density};
 use gsph::interpolant::Linear;
 use gsph::kernel::{CubicSpline, Gaussian, Kernel};
 use gsph::neighbours::{Neighbours, Reach};
-use gsph::riemann::{Acoustic, Adaptive, Exact, Hllc, RiemannSolver, State, VanLeer};
+use gsph::riemann::{
+    Acoustic, Adaptive, Exact, Hllc, RiemannSolver, StarLanes, State, StateLanes, VanLeer,
+};
 use gsph::scheme::Ctx;
 use gsph::scheme::gradients::{Gradients, Wanted};
 use gsph::select::{Family, SchemeSpec, SchemeVisitor, SolverKind};
@@ -761,6 +765,39 @@ fn solve_all<T: Real, S: RiemannSolver<T>>(solver: S, set: &[(State<T>, State<T>
     acc
 }
 
+/// [`solve_all`] in batches of 8 lanes ([`RiemannSolver::solve_lanes`]).
+fn solve_all_lanes<T: Real, S: RiemannSolver<T>>(solver: S, set: &[Lanes8<T>], g: T) -> T {
+    let mut acc = T::zero();
+    let mut out = StarLanes::default();
+    for (l, r) in set {
+        if solver
+            .solve_lanes(black_box(l), black_box(r), black_box(g), &mut out)
+            .is_ok()
+        {
+            for k in 0..8 {
+                acc += out.p[k] + out.u[k];
+            }
+        }
+    }
+    acc
+}
+
+/// Pair states in batches of 8 lanes.
+type Lanes8<T> = (StateLanes<T, 8>, StateLanes<T, 8>);
+
+fn in_lanes<T: Real>(set: &[(State<T>, State<T>)]) -> Vec<Lanes8<T>> {
+    set.chunks_exact(8)
+        .map(|c| {
+            let (mut l, mut r) = (StateLanes::default(), StateLanes::default());
+            for (k, (a, b)) in c.iter().enumerate() {
+                l.set(k, a);
+                r.set(k, b);
+            }
+            (l, r)
+        })
+        .collect()
+}
+
 /// The shear scene's first-order pair states and γ.
 type PairStates<T> = (Vec<(State<T>, State<T>)>, T);
 
@@ -806,6 +843,16 @@ fn bench_riemann_shear<T: Real, M: Measurement>(
     g.bench_function(format!("adaptive/{}", T::NAME), |b| {
         let (st, gamma) = get();
         b.iter(|| solve_all(Adaptive::default(), st, *gamma))
+    });
+    let batches: OnceCell<Vec<Lanes8<T>>> = OnceCell::new();
+    let get_lanes = || batches.get_or_init(|| in_lanes(&get().0));
+    g.bench_function(format!("lanes8/exact/{}", T::NAME), |b| {
+        let (st, gamma) = (get_lanes(), get().1);
+        b.iter(|| solve_all_lanes(Exact::default(), st, gamma))
+    });
+    g.bench_function(format!("lanes8/adaptive/{}", T::NAME), |b| {
+        let (st, gamma) = (get_lanes(), get().1);
+        b.iter(|| solve_all_lanes(Adaptive::default(), st, gamma))
     });
     g.finish();
 }

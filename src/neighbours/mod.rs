@@ -38,7 +38,7 @@ use crate::domain::Image;
 use crate::error::Result;
 use crate::real::Real;
 
-pub use pairs::{EntrySlots, Pair, PairOnce, Pairs, Positioned};
+pub use pairs::{Apart, EntrySlots, Pair, PairOnce, Pairs, Positioned};
 pub use reverse::{NO_REVERSE, Reverse};
 
 /// Which pairs a neighbour list holds.

@@ -113,8 +113,36 @@ impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Pairs<'a, T, D, P> {
         clippy::neg_cmp_op_on_partial_ord,
         reason = "`!(a > b)` is true for NaN, which must fail the check"
     )]
-    pub fn apart(self) -> impl Iterator<Item = Pair<'a, T, D>> {
-        self.filter(|p| !(p.r <= T::zero()))
+    pub fn apart(self) -> Apart<'a, T, D, P> {
+        Apart(self)
+    }
+}
+
+/// The pairs of one particle at a positive distance (see [`Pairs::apart`]); an explicit loop
+/// rather than `filter`, whose `try_fold` is not always inlined into the loops over it.
+#[derive(Clone, Debug)]
+pub struct Apart<'a, T: Real, const D: usize, P>(Pairs<'a, T, D, P>);
+
+impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Iterator for Apart<'a, T, D, P> {
+    type Item = Pair<'a, T, D>;
+
+    #[inline(always)]
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "`!(a > b)` is true for NaN, which must fail the check"
+    )]
+    fn next(&mut self) -> Option<Pair<'a, T, D>> {
+        loop {
+            let pair = self.0.next()?;
+            if !(pair.r <= T::zero()) {
+                return Some(pair);
+            }
+        }
+    }
+
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (0, self.0.size_hint().1)
     }
 }
 

@@ -1,8 +1,8 @@
 //! Adaptive Riemann solver: the linearised answer for weak waves, the exact one otherwise
 //! (Toro 2009, §9.5.1, the adaptive iterative Riemann solver).
 
-use super::exact::check_input_fast;
-use super::{Exact, RiemannFailure, RiemannSolver, Star, State};
+use super::exact::{check_input_fast, input_ok};
+use super::{Exact, RiemannFailure, RiemannSolver, Star, StarLanes, State, StateLanes};
 use crate::Real;
 
 /// Adaptive iterative Riemann solver (Toro 2009, §9.5.1): the primitive-variable (PVRS) answer
@@ -72,25 +72,23 @@ impl Default for Adaptive {
 }
 
 impl Adaptive {
-    /// The PVRS answer if the switching rule takes it (inputs already checked), else `None`.
+    /// The PVRS answer and whether the switching rule takes it (inputs already checked), without
+    /// a branch.
     #[inline(always)]
-    fn pvrs<T: Real>(&self, l: &State<T>, r: &State<T>, gamma: T) -> Option<Star<T>> {
+    fn pvrs<T: Real>(&self, l: &State<T>, r: &State<T>, gamma: T) -> (Star<T>, bool) {
         let cl = (gamma * l.p * l.rho).sqrt();
         let cr = (gamma * r.p * r.rho).sqrt();
         let inv = T::one() / (cl + cr);
         let p = ((cr * l.p + cl * r.p) + cl * cr * (l.u - r.u)) * inv;
+        let u = ((cl * l.u + cr * r.u) + (l.p - r.p)) * inv;
         let w = T::c(self.weak);
-        if (p - l.p).abs() <= w * l.p && (p - r.p).abs() <= w * r.p && p > T::zero() {
-            let u = ((cl * l.u + cr * r.u) + (l.p - r.p)) * inv;
-            Some(Star { p, u })
-        } else {
-            None
-        }
+        let taken = ((p - l.p).abs() <= w * l.p) & ((p - r.p).abs() <= w * r.p) & (p > T::zero());
+        (Star { p, u }, taken)
     }
 
     /// Whether the switching rule answers `(l, r)` by PVRS (false for non-physical input).
     pub fn uses_pvrs<T: Real>(&self, l: &State<T>, r: &State<T>, gamma: T) -> bool {
-        check_input_fast(l, r, gamma).is_ok() && self.pvrs(l, r, gamma).is_some()
+        input_ok(l, r, gamma) && self.pvrs(l, r, gamma).1
     }
 }
 
@@ -104,8 +102,29 @@ impl<T: Real> RiemannSolver<T> for Adaptive {
     fn solve(&self, l: &State<T>, r: &State<T>, gamma: T) -> Result<Star<T>, RiemannFailure> {
         check_input_fast(l, r, gamma)?;
         match self.pvrs(l, r, gamma) {
-            Some(star) => Ok(star),
-            None => self.exact.solve_counted(l, r, gamma).map(|(s, _)| s),
+            (star, true) => Ok(star),
+            _ => self.exact.solve_counted(l, r, gamma).map(|(s, _)| s),
         }
+    }
+
+    /// The PVRS branch for all lanes at once and without a branch, then `solve` for the lanes
+    /// it does not take. Bit for bit the answers of `solve`.
+    #[inline]
+    fn solve_lanes<const N: usize>(
+        &self,
+        left: &StateLanes<T, N>,
+        right: &StateLanes<T, N>,
+        gamma: T,
+        out: &mut StarLanes<T, N>,
+    ) -> Result<(), (usize, RiemannFailure)> {
+        let mut answered = [false; N];
+        for (k, answered) in answered.iter_mut().enumerate() {
+            let (l, r) = (left.lane(k), right.lane(k));
+            let (star, taken) = self.pvrs(&l, &r, gamma);
+            out.p[k] = star.p;
+            out.u[k] = star.u;
+            *answered = input_ok(&l, &r, gamma) & taken;
+        }
+        super::solve_unanswered(self, left, right, gamma, &answered, out)
     }
 }

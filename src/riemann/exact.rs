@@ -1,6 +1,6 @@
 //! Exact (iterative) Riemann solver, Toro (2009) ch. 4.
 
-use super::{RiemannFailure, RiemannSolver, Star, State};
+use super::{RiemannFailure, RiemannSolver, Star, StarLanes, State, StateLanes};
 use crate::Real;
 use crate::real::poly9;
 
@@ -104,16 +104,49 @@ fn pow_cold<T: Real>(x: T, y: T) -> T {
     x.powf(y)
 }
 
-/// γ-dependent constants of the pressure function.
+/// γ-dependent constants of the pressure function, and the tolerance.
 struct Gas<T> {
+    gamma: T,
     gm1: T,
     z: T,
     /// `τ = 1 − z = (γ+1)/(2γ)`.
     tau: T,
+    /// `2/(γ−1)`.
+    two_gm1: T,
+    /// `1/z = 2γ/(γ−1)`.
+    inv_z: T,
     /// `C(z, k+1)`: `(1+d)^z − 1 = d Σ_k m[k] d^k`.
     m: [T; 9],
+    /// `C(1/z, k+1)`: `(1+e)^(1/z) − 1 = e Σ_k m_inv[k] e^k`.
+    m_inv: [T; 9],
     inv_sqrt: [T; 9],
     weak: T,
+    /// `tol_T = max(tol, 4ε_T)`.
+    tol: T,
+}
+
+impl<T: Real> Gas<T> {
+    #[inline(always)]
+    fn new(gamma: T, tol: f64) -> Self {
+        let one = T::one();
+        let gm1 = gamma - one;
+        let z = gm1 / (gamma + gamma);
+        let two_gm1 = (one + one) / gm1;
+        let inv_z = gamma * two_gm1;
+        Gas {
+            gamma,
+            gm1,
+            z,
+            tau: one - z,
+            two_gm1,
+            inv_z,
+            m: binom9(z),
+            m_inv: binom9(inv_z),
+            inv_sqrt: INV_SQRT.map(T::c),
+            weak: T::c(WEAK),
+            tol: T::c(tol).max(T::c(4.0) * T::eps()),
+        }
+    }
 }
 
 /// Per-side constants of the pressure function.
@@ -130,6 +163,22 @@ struct Side<T> {
 }
 
 impl<T: Real> Side<T> {
+    /// The constants of side `s`, and its sound speed.
+    #[inline(always)]
+    fn new(s: &State<T>, g: &Gas<T>) -> (Self, T) {
+        let one = T::one();
+        let gp = g.gamma * s.p;
+        let c = (gp / s.rho).sqrt();
+        let side = Side {
+            p: s.p,
+            inv_p: one / s.p,
+            rho: s.rho,
+            f_rare: g.two_gm1 * c,
+            inv_imp: c * (one / gp), // 1/(ρc) = c/(γP), without overflow in ρc²
+        };
+        (side, c)
+    }
+
     /// `(A_K, B_K) = (2/((γ+1)ρ_K), (γ−1)/(γ+1) P_K)` (strong shocks only).
     #[inline(always)]
     fn ab(&self, g: &Gas<T>) -> (T, T) {
@@ -177,25 +226,242 @@ impl<T: Real> Side<T> {
     }
 }
 
-/// The checks of `super::check_input`, with fewer instructions: positivity by comparisons
-/// (false for NaN), finiteness of all seven inputs at once by a scaled sum (each term is at most
-/// MAX/8, so the sum is infinite or NaN only if an input is).
+/// The checks of `super::check_input`, with fewer instructions and no branch: positivity by
+/// comparisons (false for NaN), finiteness of all seven inputs at once by a scaled sum (each
+/// term is at most MAX/8, so the sum is infinite or NaN only if an input is).
+#[inline(always)]
+pub(super) fn input_ok<T: Real>(l: &State<T>, r: &State<T>, gamma: T) -> bool {
+    let (zero, one) = (T::zero(), T::one());
+    let q = T::c(0.125);
+    let positive = (l.rho > zero) & (l.p > zero) & (r.rho > zero) & (r.p > zero) & (gamma > one);
+    let sum = ((q * l.rho + q * l.p) + (q * r.rho + q * r.p))
+        + ((q * l.u.abs() + q * r.u.abs()) + q * gamma);
+    positive & (sum < T::c(f64::INFINITY))
+}
+
+/// [`input_ok`] as a `Result`.
 #[inline(always)]
 pub(super) fn check_input_fast<T: Real>(
     l: &State<T>,
     r: &State<T>,
     gamma: T,
 ) -> Result<(), RiemannFailure> {
-    let (zero, one) = (T::zero(), T::one());
-    let q = T::c(0.125);
-    let positive = (l.rho > zero) & (l.p > zero) & (r.rho > zero) & (r.p > zero) & (gamma > one);
-    let sum = ((q * l.rho + q * l.p) + (q * r.rho + q * r.p))
-        + ((q * l.u.abs() + q * r.u.abs()) + q * gamma);
-    if positive & (sum < T::c(f64::INFINITY)) {
+    if input_ok(l, r, gamma) {
         Ok(())
     } else {
         Err(RiemannFailure::NonPhysicalInput)
     }
+}
+
+/// The two sides ordered by pressure ("lo" has `P_min`) and the pressure function at `P_min`,
+/// where the `P_max` side is a rarefaction: `f_hi = 2c/(γ−1) (x^z − 1)`, `x = P_min/P_max`,
+/// `f(P_min) = f_hi + Δu`. `x^z − 1` is taken from its series; [`Waves::strong_hi`] replaces it
+/// by `powf` where the `P_max` side is not weak.
+///
+/// Every expression on these values is a per-side term of the same form for either side, or a
+/// sum or difference of the two sides' terms; with equal pressures the roles swap under
+/// mirroring, and the terms coincide exactly (x = 1, x^z − 1 = 0, P_max/P_min − 1 = 0), so the
+/// result stays mirror-symmetric bit for bit.
+#[derive(Clone, Copy)]
+struct Waves<T> {
+    sl: Side<T>,
+    sr: Side<T>,
+    cl: T,
+    cr: T,
+    du: T,
+    /// `P_L < P_R`: the left side is the `P_min` side.
+    left_low: bool,
+    lo: Side<T>,
+    hi: Side<T>,
+    /// `x − 1`.
+    d_hi: T,
+    /// `|x − 1| ≤ 1/64`: the series holds.
+    weak_hi: bool,
+    /// `x^z − 1` and `x^z`.
+    m_hi: T,
+    xz: T,
+    f_hi: T,
+    f_min: T,
+}
+
+impl<T: Real> Waves<T> {
+    #[inline(always)]
+    fn new(l: &State<T>, r: &State<T>, g: &Gas<T>) -> Self {
+        let ((sl, cl), (sr, cr)) = (Side::new(l, g), Side::new(r, g));
+        let du = r.u - l.u;
+        let left_low = l.p < r.p;
+        let (lo, hi) = if left_low { (sl, sr) } else { (sr, sl) };
+        let d_hi = (lo.p - hi.p) * hi.inv_p;
+        let m_hi = d_hi * poly9(d_hi, &g.m);
+        let f_hi = hi.f_rare * m_hi;
+        Waves {
+            sl,
+            sr,
+            cl,
+            cr,
+            du,
+            left_low,
+            lo,
+            hi,
+            d_hi,
+            weak_hi: d_hi >= -g.weak,
+            m_hi,
+            xz: T::one() + m_hi,
+            f_hi,
+            f_min: f_hi + du,
+        }
+    }
+
+    /// `x^z` by `powf` (a `P_max` side that is not weak).
+    fn strong_hi(&mut self, g: &Gas<T>) {
+        self.xz = pow_cold(self.lo.p / self.hi.p, g.z);
+        self.m_hi = self.xz - T::one();
+        self.f_hi = self.hi.f_rare * self.m_hi;
+        self.f_min = self.f_hi + self.du;
+    }
+
+    /// `f_R − f_L` from the `P_min` side's and the `P_max` side's values.
+    #[inline(always)]
+    fn lr(&self, f_lo: T, f_hi: T) -> T {
+        if self.left_low {
+            f_hi - f_lo
+        } else {
+            f_lo - f_hi
+        }
+    }
+
+    /// `½(u_L + u_R) + ½ (f_R − f_L)`.
+    #[inline(always)]
+    fn u_star(&self, l: &State<T>, r: &State<T>, f_lo: T, f_hi: T) -> T {
+        let half = T::c(0.5);
+        half * (l.u + r.u) + half * self.lr(f_lo, f_hi)
+    }
+
+    /// Two rarefactions (`f(P_min) > 0`, Toro Eq. 4.46): `P* = P_min g^(1/z)` with
+    /// `g = n/(c_max x^z + c_min)`, `n = c_L + c_R − ½(γ−1)Δu` (> 0 without vacuum); returns
+    /// `(n, c_min, c_max)`.
+    #[inline(always)]
+    fn rarefaction_terms(&self, g: &Gas<T>) -> (T, T, T) {
+        let (c_lo, c_hi) = if self.left_low {
+            (self.cl, self.cr)
+        } else {
+            (self.cr, self.cl)
+        };
+        let num = (self.cl + self.cr) - T::c(0.5) * g.gm1 * self.du;
+        (num, c_lo, c_hi)
+    }
+
+    /// Two rarefactions with a weak `P_max` side: `P* = P_min (1 + e Σ_k m_inv[k] e^k)`,
+    /// `e = g − 1`, and `u*` from `f_K(P*) = 2c_K/(γ−1) (x_K^z g − 1)` (`x_lo = 1`); valid where
+    /// the flag is set (`e/z ≥ −1/32`, `u*` finite).
+    #[inline(always)]
+    fn rarefactions_series(&self, l: &State<T>, r: &State<T>, g: &Gas<T>) -> (T, T, bool) {
+        let (num, c_lo, c_hi) = self.rarefaction_terms(g);
+        let gg = num / (c_hi * self.xz + c_lo);
+        let e = gg - T::one();
+        let pmin = self.lo.p;
+        let p = pmin + pmin * (e * poly9(e, &g.m_inv));
+        let u = self.u_star(
+            l,
+            r,
+            self.lo.f_rare * e,
+            self.hi.f_rare * (e + gg * self.m_hi),
+        );
+        let ok = (g.inv_z * e >= -T::c(SERIES_NU)) & u.is_finite();
+        (p, u, ok)
+    }
+
+    /// At least one shock (`f(P_min) < 0`): ν = −f(P_min)/(P_min f'(P_min)) and the
+    /// fourth-order start.
+    ///
+    /// `f'(P_min) = Σ_K I_K x_K^(z−1)` (`x_lo = 1`; for the `P_max` side `x^(z−1) = x^z (1 + Δ)`,
+    /// `Δ = P_max/P_min − 1`). In `η = P/P_min − 1` and units of `P_min f'(P_min)`,
+    /// `f = −ν + R(η) + Σ_K v_K x_K² (c₃ s_K³ + E_K)`, `R(η) = ((1+η)^z − 1)/z`,
+    /// `v_K = I_K/f'(P_min)` (`Σ v_K ≤ 1`), `s_K = (η − Δ_K)₊` (`Δ_K = P_K/P_min − 1`, 0 for the
+    /// `P_min` side), `|E_K| ≤ s_K⁴/16`. `R(η_R) = ν` at `η_R = (1+zν)^(1/z) − 1 = Σ b_k ν^k`,
+    /// `b_k = Π_{j<k}(1 − jz)/k!`, to `O(ν⁵/120)`. The corrected `η = η_R − c₃ Σ v_K x_K² s_K³`
+    /// leaves `|f| ≤ (1/16 + |c₃|)(1+ν)⁴ν⁴ + O(ν⁵) ≤ ν⁴/8` (`|c₃| ≤ 1/24`, `ν ≤ 1/32`); the
+    /// cubes are evaluated at `s = ν + b₂ν²`, an `O(ν⁵)` change. `u*` from
+    /// `f_K(P*) = [f_K(P_min) + P_min f_K'(P_min) ν] + P_min [c₃ I_K x_K² s_K³ − f_K'(P_min) dc]`
+    /// (error `O(ν⁴)` in units of `P_min f_K'(P_min) ≤ c_K/γ`).
+    #[inline(always)]
+    fn shock_start(&self, l: &State<T>, r: &State<T>, g: &Gas<T>) -> ShockStart<T> {
+        let (zero, one, half) = (T::zero(), T::one(), T::c(0.5));
+        let (lo, hi, z, tau) = (&self.lo, &self.hi, g.z, g.tau);
+        let (pmin, pmax) = (lo.p, hi.p);
+        let delta = (pmax - pmin) * lo.inv_p;
+        let df_hi = hi.inv_imp * self.xz * (one + delta);
+        let inv_f1a = one / ((df_hi + lo.inv_imp) * pmin);
+        let nu = -self.f_min * inv_f1a;
+        let b2 = half * tau;
+        let b3 = b2 * (one - z - z) * T::c(1.0 / 3.0);
+        let b4 = b3 * (one - T::c(3.0) * z) * T::c(0.25);
+        let eta_r = nu + nu * nu * (b2 + nu * (b3 + nu * b4));
+        let c3 = tau * (T::c(5.0) * tau - T::c(4.0)) * T::c(1.0 / 24.0);
+        let s = nu + b2 * nu * nu;
+        let s_hi = if s > delta { s - delta } else { zero };
+        let x = one + self.d_hi;
+        // Per side c₃ I_K x_K² s_K³ (the P_min side has x = 1 and s_K = s).
+        let ex_lo = (c3 * lo.inv_imp) * (s * s * s);
+        let ex_hi = (c3 * hi.inv_imp * (x * x)) * (s_hi * s_hi * s_hi);
+        let dc = pmin * (ex_lo + ex_hi) * inv_f1a;
+        let eta = eta_r - dc;
+        let gg = pmin * nu;
+        let first = self.lr(lo.inv_imp * gg, self.f_hi + df_hi * gg);
+        let second = self.lr(
+            pmin * (ex_lo - lo.inv_imp * dc),
+            pmin * (ex_hi - df_hi * dc),
+        );
+        let u = half * (l.u + r.u) + half * (first + second);
+        let start = (nu > zero) & (nu <= T::c(SERIES_NU));
+        let nu2 = nu * nu;
+        ShockStart {
+            nu,
+            eta,
+            u,
+            start,
+            direct: start & (nu2 * nu2 <= T::c(4.0) * g.tol) & u.is_finite(),
+        }
+    }
+}
+
+/// What [`Waves::shock_start`] gives.
+struct ShockStart<T> {
+    nu: T,
+    /// `P/P_min − 1` of the fourth-order start.
+    eta: T,
+    /// `u*` at the start.
+    u: T,
+    /// `0 < ν ≤ 1/32`: the fourth-order start holds.
+    start: bool,
+    /// The start meets the tolerance (`ν⁴ ≤ 4 tol_T`) and `u*` is finite: it is the answer.
+    direct: bool,
+}
+
+/// The answers that need no Newton step, without a branch, so that a loop over lanes compiles
+/// to vector instructions: `f(P_min) = 0`, two rarefactions by the series, at least one shock by
+/// the fourth-order start. `(P*, u*, true)` bit for bit as [`Exact::solve_counted`] gives them
+/// on those paths; `false` where the input is not physical, where vacuum forms, where the
+/// `P_max` side is not weak (`|P_min/P_max − 1| > 1/64`) or where the path does not meet the
+/// tolerance.
+#[inline(always)]
+fn direct<T: Real>(l: &State<T>, r: &State<T>, g: &Gas<T>) -> (T, T, bool) {
+    let zero = T::zero();
+    let w = Waves::new(l, r, g);
+    let vacuum = g.two_gm1 * (w.cl + w.cr) <= w.du;
+    let (p_rare, u_rare, ok_rare) = w.rarefactions_series(l, r, g);
+    let shock = w.shock_start(l, r, g);
+    let pmin = w.lo.p;
+    let (p, u) = if w.f_min > zero {
+        (p_rare, u_rare)
+    } else if w.f_min < zero {
+        (pmin + pmin * shock.eta, shock.u)
+    } else {
+        (pmin, w.u_star(l, r, zero, w.f_hi))
+    };
+    let path = (w.f_min == zero) | ((w.f_min > zero) & ok_rare) | ((w.f_min < zero) & shock.direct);
+    let ok = input_ok(l, r, g.gamma) & !vacuum & w.weak_hi & path;
+    (p, u, ok)
 }
 
 impl Exact {
@@ -210,86 +476,41 @@ impl Exact {
     ) -> Result<(Star<T>, u32), RiemannFailure> {
         let (zero, one, half) = (T::zero(), T::one(), T::c(0.5));
         check_input_fast(l, r, gamma)?;
-        let gm1 = gamma - one;
-        let z = gm1 / (gamma + gamma);
-        let two_gm1 = (one + one) / gm1;
-        let side = |s: &State<T>| {
-            let gp = gamma * s.p;
-            let c = (gp / s.rho).sqrt();
-            let side = Side {
-                p: s.p,
-                inv_p: one / s.p,
-                rho: s.rho,
-                f_rare: two_gm1 * c,
-                inv_imp: c * (one / gp), // 1/(ρc) = c/(γP), without overflow in ρc²
-            };
-            (side, c)
-        };
-        let ((sl, cl), (sr, cr)) = (side(l), side(r));
-        let du = r.u - l.u;
+        let g = Gas::new(gamma, self.tol);
+        let mut w = Waves::new(l, r, &g);
+        let (du, two_gm1) = (w.du, g.two_gm1);
 
         // Vacuum generation: the two rarefactions cannot meet.
-        if two_gm1 * (cl + cr) <= du {
-            let u = half * ((l.u + two_gm1 * cl) + (r.u - two_gm1 * cr));
+        if two_gm1 * (w.cl + w.cr) <= du {
+            let u = half * ((l.u + two_gm1 * w.cl) + (r.u - two_gm1 * w.cr));
             return Ok((Star { p: zero, u }, 0));
         }
-
-        let tau = one - z;
-        let gas = Gas {
-            gm1,
-            z,
-            tau,
-            m: binom9(z),
-            inv_sqrt: INV_SQRT.map(T::c),
-            weak: T::c(WEAK),
-        };
-        // Sides by pressure ("lo" has P_min). Every expression below is a per-side term of the
-        // same form for either side, or a sum or difference of the two sides' terms; with equal
-        // pressures the roles swap under mirroring, and the terms coincide exactly (x = 1,
-        // x^z − 1 = 0, P_max/P_min − 1 = 0), so the result stays mirror-symmetric bit for bit.
-        let (lo, hi) = if l.p < r.p { (&sl, &sr) } else { (&sr, &sl) };
-        let (pmin, pmax) = (lo.p, hi.p);
-        // f(P_min): the P_max side is a rarefaction there; m = x^z − 1, x = P_min/P_max.
-        let d_hi = (pmin - pmax) * hi.inv_p; // x − 1
-        let weak_hi = d_hi >= -gas.weak;
-        let (m_hi, xz) = if weak_hi {
-            let m = d_hi * poly9(d_hi, &gas.m);
-            (m, one + m)
-        } else {
-            let xz = pow_cold(pmin / pmax, z);
-            (xz - one, xz)
-        };
-        let f_hi = hi.f_rare * m_hi;
-        let f_min = f_hi + du;
-        // (f_R − f_L) from the two sides' values.
-        let lr = |f_lo: T, f_hi: T| if l.p < r.p { f_hi - f_lo } else { f_lo - f_hi };
-        if f_min == zero {
-            let u = half * (l.u + r.u) + half * lr(zero, f_hi);
+        if !w.weak_hi {
+            w.strong_hi(&g);
+        }
+        let (pmin, pmax) = (w.lo.p, w.hi.p);
+        if w.f_min == zero {
+            let u = w.u_star(l, r, zero, w.f_hi);
             return Ok((Star { p: pmin, u }, 0));
         }
-        let inv_z = gamma * two_gm1;
-        if f_min > zero {
+        if w.f_min > zero {
             // Two rarefactions, P* ≤ P_min (Toro Eq. 4.46): P* = P_min g^(1/z).
-            let (c_lo, c_hi) = if l.p < r.p { (cl, cr) } else { (cr, cl) };
-            let num = (cl + cr) - half * gm1 * du; // > 0: vacuum was excluded
-            if weak_hi {
-                let g = num / (c_hi * xz + c_lo);
-                let e = g - one;
-                if inv_z * e >= -T::c(SERIES_NU) {
-                    let p = pmin + pmin * (e * poly9(e, &binom9(inv_z)));
-                    // f_K(P*) = 2c_K/(γ−1) (x_K^z g − 1), x_lo = 1.
-                    let u =
-                        half * (l.u + r.u) + half * lr(lo.f_rare * e, hi.f_rare * (e + g * m_hi));
-                    if u.is_finite() {
-                        return Ok((Star { p, u }, 0));
-                    }
+            if w.weak_hi {
+                let (p, u, ok) = w.rarefactions_series(l, r, &g);
+                if ok {
+                    return Ok((Star { p, u }, 0));
                 }
             }
-            // As P_max w^(1/z), w = g x^z.
-            let w = num / (c_hi + c_lo / xz);
-            let p = pmax * pow_cold(w, inv_z);
-            let u =
-                half * (l.u + r.u) + half * lr(lo.f_rare * (w / xz - one), hi.f_rare * (w - one));
+            // As P_max v^(1/z), v = g x^z.
+            let (num, c_lo, c_hi) = w.rarefaction_terms(&g);
+            let v = num / (c_hi + c_lo / w.xz);
+            let p = pmax * pow_cold(v, g.inv_z);
+            let u = w.u_star(
+                l,
+                r,
+                w.lo.f_rare * (v / w.xz - one),
+                w.hi.f_rare * (v - one),
+            );
             return if p.is_finite() && u.is_finite() && p > zero {
                 Ok((Star { p, u }, 0))
             } else {
@@ -300,55 +521,25 @@ impl Exact {
             };
         }
 
-        // At least one shock, P* > P_min. f'(P_min) = Σ_K I_K x_K^(z−1) (x_lo = 1; for the P_max
-        // side x^(z−1) = x^z (1 + Δ), Δ = P_max/P_min − 1) and ν = −f(P_min)/(P_min f'(P_min)).
-        let delta = (pmax - pmin) * lo.inv_p;
-        let df_hi = hi.inv_imp * xz * (one + delta);
-        let inv_f1a = one / ((df_hi + lo.inv_imp) * pmin);
-        let nu = -f_min * inv_f1a;
-        let eps = T::eps();
-        let tol = T::c(self.tol).max(T::c(4.0) * eps);
-        // Newton start: the third-order (Chebyshev) step from P_min, where f'' = −τ f'/P_min.
-        let mut p0 = pmin + pmin * nu * (one + half * tau * nu);
-        if nu > zero && nu <= T::c(SERIES_NU) {
-            // Fourth-order start. In η = P/P_min − 1 and units of P_min f'(P_min),
-            //   f = −ν + R(η) + Σ_K v_K x_K² (c₃ s_K³ + E_K),  R(η) = ((1+η)^z − 1)/z,
-            // v_K = I_K/f'(P_min) (Σ v_K ≤ 1), s_K = (η − Δ_K)₊ (Δ_K = P_K/P_min − 1, 0 for the
-            // P_min side), |E_K| ≤ s_K⁴/16. R(η_R) = ν at η_R = (1+zν)^(1/z) − 1 = Σ b_k ν^k,
-            // b_k = Π_{j<k}(1 − jz)/k!, to O(ν⁵/120). The corrected η = η_R − c₃ Σ v_K x_K² s_K³
-            // leaves |f| ≤ (1/16 + |c₃|)(1+ν)⁴ν⁴ + O(ν⁵) ≤ ν⁴/8 (|c₃| ≤ 1/24, ν ≤ 1/32); the cubes
-            // are evaluated at s = ν + b₂ν², an O(ν⁵) change.
-            let b2 = half * tau;
-            let b3 = b2 * (one - z - z) * T::c(1.0 / 3.0);
-            let b4 = b3 * (one - T::c(3.0) * z) * T::c(0.25);
-            let eta_r = nu + nu * nu * (b2 + nu * (b3 + nu * b4));
-            let c3 = tau * (T::c(5.0) * tau - T::c(4.0)) * T::c(1.0 / 24.0);
-            let s = nu + b2 * nu * nu;
-            let s_hi = if s > delta { s - delta } else { zero };
-            let x = one + d_hi;
-            // Per side c₃ I_K x_K² s_K³ (the P_min side has x = 1 and s_K = s).
-            let ex_lo = (c3 * lo.inv_imp) * (s * s * s);
-            let ex_hi = (c3 * hi.inv_imp * (x * x)) * (s_hi * s_hi * s_hi);
-            let dc = pmin * (ex_lo + ex_hi) * inv_f1a;
-            let eta = eta_r - dc;
-            let nu2 = nu * nu;
-            if nu2 * nu2 <= T::c(4.0) * tol {
-                // f_K(P*) = [f_K(P_min) + P_min f_K'(P_min) ν] + P_min [c₃ I_K x_K² s_K³ − f_K'(P_min) dc]
-                // (error O(ν⁴) in units of P_min f_K'(P_min) ≤ c_K/γ).
-                let g = pmin * nu;
-                let first = lr(lo.inv_imp * g, f_hi + df_hi * g);
-                let second = lr(
-                    pmin * (ex_lo - lo.inv_imp * dc),
-                    pmin * (ex_hi - df_hi * dc),
-                );
-                let u = half * (l.u + r.u) + half * (first + second);
-                if u.is_finite() {
-                    let p = pmin + pmin * eta;
-                    return Ok((Star { p, u }, 0));
-                }
-            }
-            p0 = pmin + pmin * eta;
+        // At least one shock, P* > P_min: Newton from the fourth-order start where it holds,
+        // from the third-order (Chebyshev) step from P_min (f'' = −τ f'/P_min there) otherwise.
+        let start = w.shock_start(l, r, &g);
+        if start.direct {
+            return Ok((
+                Star {
+                    p: pmin + pmin * start.eta,
+                    u: start.u,
+                },
+                0,
+            ));
         }
+        let nu = start.nu;
+        let mut p0 = if start.start {
+            pmin + pmin * start.eta
+        } else {
+            pmin + pmin * nu * (one + half * g.tau * nu)
+        };
+        let (sl, sr, cl, cr) = (&w.sl, &w.sr, w.cl, w.cr);
         if !(p0 > pmin && p0.is_finite()) {
             // Toro §9.5.1 (Q_user = 2): PVRS, or the two-shock value.
             let ppv =
@@ -356,22 +547,23 @@ impl Exact {
             p0 = if pmax <= pmin + pmin && ppv <= pmax {
                 ppv
             } else {
-                let ((al, bl), (ar, br)) = (sl.ab(&gas), sr.ab(&gas));
+                let ((al, bl), (ar, br)) = (sl.ab(&g), sr.ab(&g));
                 let gl = (al / (ppv + bl)).sqrt();
                 let gr = (ar / (ppv + br)).sqrt();
                 (gl * l.p + gr * r.p - du) / (gl + gr)
             };
         }
 
+        let tol = g.tol;
         let sqrt_tol = tol.sqrt();
-        let tiny = T::c(8.0) * eps;
+        let tiny = T::c(8.0) * T::eps();
         let mut p = if p0 > pmin { p0 } else { pmin }; // also catches a NaN guess
         // Rarefaction f_K = 2c_K/(γ−1)(x^z − 1) carries round-off relative to 2c_K/(γ−1).
         let rare_scale = sl.f_rare + sr.f_rare;
         let mut residual = f64::INFINITY;
         for it in 1..=self.max_iter {
-            let (fl, dfl, ddfl) = sl.f(p, &gas);
-            let (fr, dfr, ddfr) = sr.f(p, &gas);
+            let (fl, dfl, ddfl) = sl.f(p, &g);
+            let (fr, dfr, ddfr) = sr.f(p, &g);
             let f = fl + fr + du;
             let inv_df = one / (dfl + dfr);
             let p_newton = p - f * inv_df;
@@ -430,5 +622,27 @@ impl<T: Real> RiemannSolver<T> for Exact {
     #[inline]
     fn solve(&self, l: &State<T>, r: &State<T>, gamma: T) -> Result<Star<T>, RiemannFailure> {
         self.solve_counted(l, r, gamma).map(|(s, _)| s)
+    }
+
+    /// The answers that need no Newton step (closed forms, fourth-order starts) for all lanes
+    /// at once and without a branch, then [`Exact::solve_counted`] for the lanes they do not
+    /// answer. Bit for bit the answers of `solve`.
+    #[inline]
+    fn solve_lanes<const N: usize>(
+        &self,
+        left: &StateLanes<T, N>,
+        right: &StateLanes<T, N>,
+        gamma: T,
+        out: &mut StarLanes<T, N>,
+    ) -> Result<(), (usize, RiemannFailure)> {
+        let g = Gas::new(gamma, self.tol);
+        let mut answered = [false; N];
+        for (k, answered) in answered.iter_mut().enumerate() {
+            let (p, u, ok) = direct(&left.lane(k), &right.lane(k), &g);
+            out.p[k] = p;
+            out.u[k] = u;
+            *answered = ok;
+        }
+        super::solve_unanswered(self, left, right, gamma, &answered, out)
     }
 }

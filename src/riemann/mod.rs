@@ -133,13 +133,104 @@ impl std::fmt::Display for RiemannFailure {
 
 impl std::error::Error for RiemannFailure {}
 
+/// `N` one-sided states, lane `k` the `k`-th problem (structure of arrays, so that a loop over
+/// lanes reads whole vectors).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateLanes<T, const N: usize> {
+    pub rho: [T; N],
+    pub p: [T; N],
+    pub u: [T; N],
+}
+
+impl<T: Real, const N: usize> Default for StateLanes<T, N> {
+    fn default() -> Self {
+        StateLanes {
+            rho: [T::zero(); N],
+            p: [T::zero(); N],
+            u: [T::zero(); N],
+        }
+    }
+}
+
+impl<T: Real, const N: usize> StateLanes<T, N> {
+    /// The state of lane `k`.
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> State<T> {
+        State {
+            rho: self.rho[k],
+            p: self.p[k],
+            u: self.u[k],
+        }
+    }
+
+    /// Sets lane `k`.
+    #[inline(always)]
+    pub fn set(&mut self, k: usize, s: &State<T>) {
+        self.rho[k] = s.rho;
+        self.p[k] = s.p;
+        self.u[k] = s.u;
+    }
+}
+
+/// `N` star states, lane by lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StarLanes<T, const N: usize> {
+    pub p: [T; N],
+    pub u: [T; N],
+}
+
+impl<T: Real, const N: usize> Default for StarLanes<T, N> {
+    fn default() -> Self {
+        StarLanes {
+            p: [T::zero(); N],
+            u: [T::zero(); N],
+        }
+    }
+}
+
 /// A 1-D Riemann solver returning the star state for `(left = j, right = i, γ)`.
+///
+/// A new solver implements [`RiemannSolver::name`] and [`RiemannSolver::solve`];
+/// [`RiemannSolver::solve_lanes`], which the GSPH force loop calls, solves lane by lane unless
+/// the solver has a faster way for a batch.
 pub trait RiemannSolver<T: Real>: Copy + Send + Sync + 'static {
     /// Short name for logs and output headers.
     fn name(&self) -> &'static str;
     /// The star state; see the module documentation for conventions and failure cases.
     fn solve(&self, left: &State<T>, right: &State<T>, gamma: T)
     -> Result<Star<T>, RiemannFailure>;
+    /// `N` problems at once: lane `k` of `out` gets the answer of `solve` for lane `k` of
+    /// `left` and `right`, bit for bit. On failure: the first failing lane and why (`out` is
+    /// then unspecified).
+    #[inline]
+    fn solve_lanes<const N: usize>(
+        &self,
+        left: &StateLanes<T, N>,
+        right: &StateLanes<T, N>,
+        gamma: T,
+        out: &mut StarLanes<T, N>,
+    ) -> Result<(), (usize, RiemannFailure)> {
+        solve_unanswered(self, left, right, gamma, &[false; N], out)
+    }
+}
+
+/// `solve` for the lanes not `answered`, in lane order: the first failure ends it.
+#[inline(always)]
+fn solve_unanswered<T: Real, S: RiemannSolver<T>, const N: usize>(
+    solver: &S,
+    left: &StateLanes<T, N>,
+    right: &StateLanes<T, N>,
+    gamma: T,
+    answered: &[bool; N],
+    out: &mut StarLanes<T, N>,
+) -> Result<(), (usize, RiemannFailure)> {
+    for (k, _) in answered.iter().enumerate().filter(|(_, a)| !**a) {
+        let s = solver.solve(&left.lane(k), &right.lane(k), gamma);
+        let s = s.map_err(|failure| (k, failure))?;
+        out.p[k] = s.p;
+        out.u[k] = s.u;
+    }
+    Ok(())
 }
 
 /// Rejects anything but finite positive `ρ`, `P`, finite `u` and `γ > 1`.

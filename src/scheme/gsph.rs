@@ -36,10 +36,10 @@ use crate::error::{Error, Result, positive};
 use crate::interpolant::{DensityInterpolant, PairLine, Point};
 use crate::kernel::Kernel;
 use crate::limiter::{Limiter, Minmod};
-use crate::neighbours::{Neighbours, Pair, PairOnce, Positioned};
+use crate::neighbours::{EntrySlots, Neighbours, Pair, PairOnce, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
-use crate::riemann::{RiemannSolver, State};
+use crate::riemann::{RiemannSolver, StarLanes, State, StateLanes};
 
 /// Order of the Riemann states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -317,15 +317,20 @@ where
         };
         let once = PairOnce::new(nb);
 
-        // Pass 1: the pairs each particle owns.
+        // Pass 1: the pairs each particle owns, their Riemann problems solved in batches of
+        // `LANES` (entries without a term keep the fill, zero).
         let zero = (T::zero(), T::zero());
         nb.try_for_each_entries(pairs, zero, |i, mut slots| -> Result<()> {
+            let mut batch = Batch::default();
             for pair in nb.pairs(i, pk) {
-                if once.owns(i, &pair) {
-                    slots[pair.entry] = self.pair_term(&step, i, pk, &pair)?.unwrap_or(zero);
+                if once.owns(i, &pair)
+                    && let Some(problem) = self.pair_problem(&step, i, pk, &pair)
+                    && batch.push(pair.entry, pair.j, &problem)
+                {
+                    batch.solve(&self.solver, step.gamma, i, &mut slots)?;
                 }
             }
-            Ok(())
+            batch.solve(&self.solver, step.gamma, i, &mut slots)
         })?;
         // Pass 2: sum every entry, owned or read from the reverse entry (P* B is symmetric,
         // u* changes sign with e).
@@ -364,21 +369,113 @@ struct PairStep<T> {
     shock: Option<T>,
 }
 
-impl<K, I, S, L> Gsph<K, I, S, L> {
-    /// The pair term of particle i's entry `pair` (neighbour b = pk[j] seen through the pair's
-    /// image): (P*_ij B_ij / r, P*_ij B_ij u*_ij) with
-    /// B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j), so that the pair adds
-    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work; `None` for r = 0 or
-    /// when both kernels vanish. P*, u* solve the Riemann problem along e = x_ij / r between
-    /// j (left) and i (right), with the states of [`reconstruct`] at second order.
+/// A pair up to its Riemann problem: the states along e = x_ij / r (left = j, right = i), the
+/// kernel bracket B_ij and 1/r.
+#[derive(Clone, Copy, Debug)]
+struct PairProblem<T> {
+    left: State<T>,
+    right: State<T>,
+    bracket: T,
+    inv_r: T,
+}
+
+/// Lanes of the batched Riemann solves of the force loop.
+const LANES: usize = 8;
+
+/// Owned pairs of one particle whose Riemann problems are solved together
+/// ([`RiemannSolver::solve_lanes`]), with what their terms need after the solve.
+#[derive(Clone, Copy, Debug)]
+struct Batch<T: Real> {
+    len: usize,
+    left: StateLanes<T, LANES>,
+    right: StateLanes<T, LANES>,
+    bracket: [T; LANES],
+    inv_r: [T; LANES],
+    entry: [usize; LANES],
+    j: [usize; LANES],
+}
+
+impl<T: Real> Default for Batch<T> {
+    fn default() -> Self {
+        Batch {
+            len: 0,
+            left: StateLanes::default(),
+            right: StateLanes::default(),
+            bracket: [T::zero(); LANES],
+            inv_r: [T::zero(); LANES],
+            entry: [0; LANES],
+            j: [0; LANES],
+        }
+    }
+}
+
+impl<T: Real> Batch<T> {
+    /// Adds the problem of entry `entry` (neighbour j); true when the batch is full.
     #[inline(always)]
-    fn pair_term<T: Real, const D: usize>(
+    fn push(&mut self, entry: usize, j: usize, problem: &PairProblem<T>) -> bool {
+        let k = self.len;
+        self.left.set(k, &problem.left);
+        self.right.set(k, &problem.right);
+        self.bracket[k] = problem.bracket;
+        self.inv_r[k] = problem.inv_r;
+        self.entry[k] = entry;
+        self.j[k] = j;
+        self.len += 1;
+        self.len == LANES
+    }
+
+    /// Solves the batch (empty lanes repeat the first problem) and writes each entry's term
+    /// (P* B / r, P* B u*), then empties the batch.
+    #[inline(always)]
+    fn solve<S: RiemannSolver<T>>(
+        &mut self,
+        solver: &S,
+        gamma: T,
+        i: usize,
+        slots: &mut EntrySlots<'_, (T, T)>,
+    ) -> Result<()> {
+        let n = self.len;
+        if n == 0 {
+            return Ok(());
+        }
+        for k in n..LANES {
+            self.left.set(k, &self.left.lane(0));
+            self.right.set(k, &self.right.lane(0));
+            self.j[k] = self.j[0];
+        }
+        let mut star = StarLanes::default();
+        solver
+            .solve_lanes(&self.left, &self.right, gamma, &mut star)
+            .map_err(|(k, failure)| Error::Riemann {
+                i,
+                j: self.j[k],
+                failure,
+                when: None,
+            })?;
+        for k in 0..n {
+            let f = star.p[k] * self.bracket[k];
+            slots[self.entry[k]] = (f * self.inv_r[k], f * star.u[k]);
+        }
+        self.len = 0;
+        Ok(())
+    }
+}
+
+impl<K, I, S, L> Gsph<K, I, S, L> {
+    /// The Riemann problem of particle i's entry `pair` (neighbour b = pk[j] seen through the
+    /// pair's image), whose solution P*, u* gives the pair term (P*_ij B_ij / r, P*_ij B_ij u*_ij)
+    /// with B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j): the pair adds
+    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work. `None` for r = 0 or when
+    /// both kernels vanish. The problem lies along e = x_ij / r between j (left) and i (right),
+    /// with the states of [`reconstruct`] at second order.
+    #[inline(always)]
+    fn pair_problem<T: Real, const D: usize>(
         &self,
         step: &PairStep<T>,
         i: usize,
         pk: &[Packed<T, D>],
         pair: &Pair<'_, T, D>,
-    ) -> Result<Option<(T, T)>>
+    ) -> Option<PairProblem<T>>
     where
         K: Kernel<T>,
         I: DensityInterpolant<T>,
@@ -388,11 +485,11 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         let (j, im, r) = (pair.j, pair.image, pair.r);
         let (a, b) = (&pk[i], &pk[j]);
         if r <= T::zero() {
-            return Ok(None);
+            return None;
         }
         let (dwi, dwj) = self.kernel.dw_dr_pair_inv_h::<D>(r, a.inv_h, b.inv_h);
         if dwi == T::zero() && dwj == T::zero() {
-            return Ok(None);
+            return None;
         }
         let second = self.order == Order::Second;
         let inv_r = T::one() / r;
@@ -449,17 +546,12 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
             );
         }
         let (left, right) = states;
-        let star = self
-            .solver
-            .solve(&left, &right, step.gamma)
-            .map_err(|failure| Error::Riemann {
-                i,
-                j,
-                failure,
-                when: None,
-            })?;
-        let f = star.p * (vols.v2_i * dwi + vols.v2_j * dwj);
-        Ok(Some((f * inv_r, f * star.u)))
+        Some(PairProblem {
+            left,
+            right,
+            bracket: vols.v2_i * dwi + vols.v2_j * dwj,
+            inv_r,
+        })
     }
 }
 

@@ -1463,3 +1463,131 @@ fn adaptive_pvrs_error_within_its_bound() {
     );
     assert!((0.55..0.6).contains(&coef), "worst P* error / eps^2 {coef}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Batches of lanes.
+
+/// A batch of 8 problems with one γ: per lane a general pair, a weak pair (pressure ratio within
+/// 1 ± 0.09) or a very weak one (within 1 ± 2e-3, velocity jump below 2e-3 P/C: the answers
+/// without a Newton step), and in about one lane in 16 a non-physical side.
+#[derive(Clone, Debug)]
+struct Batch {
+    l: Vec<State<f64>>,
+    r: Vec<State<f64>>,
+    gamma: f64,
+}
+
+impl Arbitrary for Batch {
+    fn arbitrary(g: &mut Gen) -> Self {
+        let gamma = 1.05 + 1.95 * unit(g);
+        let (mut l, mut r) = (Vec::new(), Vec::new());
+        for _ in 0..8 {
+            let kind = u8::arbitrary(g) % 16;
+            let (a, b) = match kind {
+                0..=3 => {
+                    let p = Pair::arbitrary(g);
+                    (p.l, p.r)
+                }
+                4..=7 => {
+                    let p = WeakPair::arbitrary(g);
+                    (p.l, p.r)
+                }
+                15 => {
+                    let bad = [f64::NAN, -1.0, 0.0, f64::INFINITY][usize::arbitrary(g) % 4];
+                    let good = st(1.0, 0.0, 1.0);
+                    if bool::arbitrary(g) {
+                        (st(bad, 0.0, 1.0), good)
+                    } else {
+                        (good, st(1.0, 0.0, bad))
+                    }
+                }
+                _ => {
+                    let rl = log_uniform(g, -3.0, 3.0);
+                    let rr = log_uniform(g, -3.0, 3.0);
+                    let pl = log_uniform(g, -3.0, 3.0);
+                    let pr = pl * (1.0 + 4e-3 * (unit(g) - 0.5));
+                    let cmax = (gamma * pl * rl).sqrt().max((gamma * pr * rr).sqrt());
+                    let drift = (gamma * pl / rl).sqrt() * (4.0 * unit(g) - 2.0);
+                    let du = 4e-3 * (unit(g) - 0.5) * pl.min(pr) / cmax;
+                    (st(rl, drift, pl), st(rr, drift + du, pr))
+                }
+            };
+            l.push(a);
+            r.push(b);
+        }
+        Batch { l, r, gamma }
+    }
+}
+
+/// `solve_lanes` of `solver` against `solve` lane by lane in precision `T`: the same answers
+/// bit for bit, or the first failing lane with its failure.
+fn lanes_match_solve<T: Real, S: RiemannSolver<T>>(
+    solver: S,
+    b: &Batch,
+    to: fn(&State<f64>) -> State<T>,
+) {
+    let gamma = T::c(b.gamma);
+    let (mut left, mut right) = (StateLanes::<T, 8>::default(), StateLanes::<T, 8>::default());
+    for k in 0..8 {
+        left.set(k, &to(&b.l[k]));
+        right.set(k, &to(&b.r[k]));
+    }
+    let expected: Vec<_> = (0..8)
+        .map(|k| solver.solve(&left.lane(k), &right.lane(k), gamma))
+        .collect();
+    let mut out = StarLanes::default();
+    let got = solver.solve_lanes(&left, &right, gamma, &mut out);
+    match expected.iter().position(|e| e.is_err()) {
+        Some(k) => assert_eq!(
+            got,
+            Err((k, expected[k].unwrap_err())),
+            "{}: {b:?}",
+            solver.name()
+        ),
+        None => {
+            assert_eq!(got, Ok(()), "{}: {b:?}", solver.name());
+            for (k, e) in expected.iter().enumerate() {
+                let e = e.unwrap();
+                assert_eq!(
+                    (out.p[k].to_f64().to_bits(), out.u[k].to_f64().to_bits()),
+                    (e.p.to_f64().to_bits(), e.u.to_f64().to_bits()),
+                    "{} lane {k}: {:?} against {e:?}, {b:?}",
+                    solver.name(),
+                    (out.p[k], out.u[k])
+                );
+            }
+        }
+    }
+}
+
+/// Lanes of `b` that `Exact::solve_counted` answers without a Newton step, in precision `T`.
+fn without_newton<T: Real>(b: &Batch, to: fn(&State<f64>) -> State<T>) -> usize {
+    let gamma = T::c(b.gamma);
+    (0..8)
+        .filter(|&k| {
+            let s = Exact::default().solve_counted(&to(&b.l[k]), &to(&b.r[k]), gamma);
+            matches!(s, Ok((_, 0)))
+        })
+        .count()
+}
+
+#[test]
+fn batched_solves_answer_as_single_ones_bit_for_bit() {
+    let (mut direct64, mut direct32, mut lanes) = (0, 0, 0);
+    let mut g = Gen::new(100);
+    let id: fn(&State<f64>) -> State<f64> = |s| *s;
+    for _ in 0..2000 {
+        let b = Batch::arbitrary(&mut g);
+        lanes_match_solve(Exact::default(), &b, id);
+        lanes_match_solve(Exact::default(), &b, to32);
+        lanes_match_solve(Adaptive::default(), &b, id);
+        lanes_match_solve(Adaptive::default(), &b, to32);
+        lanes_match_solve(Hllc, &b, id);
+        direct64 += without_newton(&b, id);
+        direct32 += without_newton(&b, to32);
+        lanes += 8;
+    }
+    // The generator must exercise the answers without a Newton step in both precisions.
+    assert!(direct64 * 10 > 3 * lanes, "{direct64} of {lanes}");
+    assert!(direct32 * 10 > 3 * lanes, "{direct32} of {lanes}");
+}
