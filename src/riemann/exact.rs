@@ -464,6 +464,38 @@ fn direct<T: Real>(l: &State<T>, r: &State<T>, g: &Gas<T>) -> (T, T, bool) {
     (p, u, ok)
 }
 
+/// [`direct`] for every lane; `answered` marks the lanes it answers.
+#[inline(always)]
+fn direct_lanes<T: Real, const N: usize>(
+    left: &StateLanes<T, N>,
+    right: &StateLanes<T, N>,
+    g: &Gas<T>,
+    out: &mut StarLanes<T, N>,
+    answered: &mut [bool; N],
+) {
+    for (k, answered) in answered.iter_mut().enumerate() {
+        let (p, u, ok) = direct(&left.lane(k), &right.lane(k), g);
+        out.p[k] = p;
+        out.u[k] = u;
+        *answered = ok;
+    }
+}
+
+/// [`direct_lanes`] compiled for AVX2 (four `f64` or eight `f32` lanes per instruction), chosen
+/// at run time. The same operations in the same order as the baseline code (Rust contracts no
+/// multiply-add into an FMA), so the same answers bit for bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn direct_lanes_avx2<T: Real, const N: usize>(
+    left: &StateLanes<T, N>,
+    right: &StateLanes<T, N>,
+    g: &Gas<T>,
+    out: &mut StarLanes<T, N>,
+    answered: &mut [bool; N],
+) {
+    direct_lanes(left, right, g, out, answered)
+}
+
 impl Exact {
     /// Solves and also returns the number of Newton steps used (0 for vacuum generation, the
     /// closed forms and a fourth-order start that meets the tolerance).
@@ -637,12 +669,66 @@ impl<T: Real> RiemannSolver<T> for Exact {
     ) -> Result<(), (usize, RiemannFailure)> {
         let g = Gas::new(gamma, self.tol);
         let mut answered = [false; N];
-        for (k, answered) in answered.iter_mut().enumerate() {
-            let (p, u, ok) = direct(&left.lane(k), &right.lane(k), &g);
-            out.p[k] = p;
-            out.u[k] = u;
-            *answered = ok;
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, the only feature `direct_lanes_avx2` enables.
+            unsafe { direct_lanes_avx2(left, right, &g, out, &mut answered) };
+            return super::solve_unanswered(self, left, right, gamma, &answered, out);
         }
+        direct_lanes(left, right, &g, out, &mut answered);
         super::solve_unanswered(self, left, right, gamma, &answered, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pseudo-random batches (weak, moderate and strong waves, some vacuum and non-physical
+    /// lanes): the AVX2 copy of [`direct_lanes`] gives the portable one's answers bit for bit.
+    #[test]
+    fn avx2_lanes_answer_as_the_portable_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+            let mut unit = move || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut answered_total = 0;
+            for batch in 0..4000 {
+                let g = Gas::<f64>::new(1.05 + 1.95 * unit(), 1e-10);
+                let spread = [1e-4, 1e-2, 0.3, 3.0][batch % 4];
+                let (mut l, mut r) = (StateLanes::<f64, 8>::default(), StateLanes::default());
+                for k in 0..8 {
+                    let p = 10f64.powf(4.0 * unit() - 2.0);
+                    let side = |x: f64, y: f64, z: f64| State {
+                        rho: 10f64.powf(4.0 * x - 2.0),
+                        p: p * (1.0 + spread * (y - 0.5)).max(1e-3),
+                        u: spread * (z - 0.5),
+                    };
+                    l.set(k, &side(unit(), unit(), unit()));
+                    r.set(k, &side(unit(), unit(), unit()));
+                }
+                if batch % 16 == 0 {
+                    l.p[3] = -1.0;
+                }
+                let (mut out, mut out2) = (StarLanes::default(), StarLanes::default());
+                let (mut a, mut a2) = ([false; 8], [false; 8]);
+                direct_lanes(&l, &r, &g, &mut out, &mut a);
+                // SAFETY: the CPU has AVX2.
+                unsafe { direct_lanes_avx2(&l, &r, &g, &mut out2, &mut a2) };
+                assert_eq!(a, a2, "batch {batch}");
+                for k in (0..8).filter(|&k| a[k]) {
+                    assert_eq!(out.p[k].to_bits(), out2.p[k].to_bits(), "batch {batch}");
+                    assert_eq!(out.u[k].to_bits(), out2.u[k].to_bits(), "batch {batch}");
+                }
+                answered_total += a.iter().filter(|&&x| x).count();
+            }
+            // The weak batches are answered without a Newton step.
+            assert!(answered_total > 4000 * 8 / 5, "{answered_total}");
+        }
     }
 }
