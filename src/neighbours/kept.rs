@@ -151,7 +151,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             None
         };
         let rebuild = moves.is_none();
-        if rebuild {
+        if let Some(moves) = moves {
+            self.apply_wraps(moves);
+        } else {
             self.build_with_margin(domain, x, h, kappa, T::one() + skin, Reach::Symmetric)?;
             if reverse {
                 self.compute_reverse();
@@ -173,8 +175,6 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             k.wrap.clear();
             k.wrap.resize(n, [0; D]);
             k.builds += 1;
-        } else if let Some(moves) = moves {
-            self.apply_wraps(moves);
         }
         let k = &mut self.kept;
         k.calls += 1;

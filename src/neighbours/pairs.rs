@@ -109,10 +109,6 @@ impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Iterator for Pairs<'a, T,
 impl<'a, T: Real, const D: usize, P: Positioned<T, D>> Pairs<'a, T, D, P> {
     /// The pairs at a positive distance (r ≤ 0 skipped): the loops whose terms carry x_ij / r.
     #[inline(always)]
-    #[allow(
-        clippy::neg_cmp_op_on_partial_ord,
-        reason = "`!(a > b)` is true for NaN, which must fail the check"
-    )]
     pub fn apart(self) -> Apart<'a, T, D, P> {
         Apart(self)
     }

@@ -125,6 +125,10 @@ impl<T: Real> RiemannSolver<T> for Adaptive {
             out.u[k] = star.u;
             *answered = input_ok(&l, &r, gamma) & taken;
         }
-        super::solve_unanswered(self, left, right, gamma, &answered, out)
+        // The other lanes: non-physical input (rejected by `solve_counted`'s own check, as by
+        // `solve`'s) or not taken by the rule.
+        super::solve_unanswered(left, right, &answered, out, |l, r| {
+            self.exact.solve_counted(l, r, gamma).map(|(s, _)| s)
+        })
     }
 }

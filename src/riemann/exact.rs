@@ -506,10 +506,19 @@ impl Exact {
         r: &State<T>,
         gamma: T,
     ) -> Result<(Star<T>, u32), RiemannFailure> {
-        let (zero, one, half) = (T::zero(), T::one(), T::c(0.5));
         check_input_fast(l, r, gamma)?;
-        let g = Gas::new(gamma, self.tol);
-        let mut w = Waves::new(l, r, &g);
+        self.solve_in(l, r, &Gas::new(gamma, self.tol))
+    }
+
+    /// [`Exact::solve_counted`] after the input check, with the constants of γ formed.
+    fn solve_in<T: Real>(
+        &self,
+        l: &State<T>,
+        r: &State<T>,
+        g: &Gas<T>,
+    ) -> Result<(Star<T>, u32), RiemannFailure> {
+        let (zero, one, half) = (T::zero(), T::one(), T::c(0.5));
+        let mut w = Waves::new(l, r, g);
         let (du, two_gm1) = (w.du, g.two_gm1);
 
         // Vacuum generation: the two rarefactions cannot meet.
@@ -518,7 +527,7 @@ impl Exact {
             return Ok((Star { p: zero, u }, 0));
         }
         if !w.weak_hi {
-            w.strong_hi(&g);
+            w.strong_hi(g);
         }
         let (pmin, pmax) = (w.lo.p, w.hi.p);
         if w.f_min == zero {
@@ -528,13 +537,13 @@ impl Exact {
         if w.f_min > zero {
             // Two rarefactions, P* ≤ P_min (Toro Eq. 4.46): P* = P_min g^(1/z).
             if w.weak_hi {
-                let (p, u, ok) = w.rarefactions_series(l, r, &g);
+                let (p, u, ok) = w.rarefactions_series(l, r, g);
                 if ok {
                     return Ok((Star { p, u }, 0));
                 }
             }
             // As P_max v^(1/z), v = g x^z.
-            let (num, c_lo, c_hi) = w.rarefaction_terms(&g);
+            let (num, c_lo, c_hi) = w.rarefaction_terms(g);
             let v = num / (c_hi + c_lo / w.xz);
             let p = pmax * pow_cold(v, g.inv_z);
             let u = w.u_star(
@@ -555,7 +564,7 @@ impl Exact {
 
         // At least one shock, P* > P_min: Newton from the fourth-order start where it holds,
         // from the third-order (Chebyshev) step from P_min (f'' = −τ f'/P_min there) otherwise.
-        let start = w.shock_start(l, r, &g);
+        let start = w.shock_start(l, r, g);
         if start.direct {
             return Ok((
                 Star {
@@ -579,7 +588,7 @@ impl Exact {
             p0 = if pmax <= pmin + pmin && ppv <= pmax {
                 ppv
             } else {
-                let ((al, bl), (ar, br)) = (sl.ab(&g), sr.ab(&g));
+                let ((al, bl), (ar, br)) = (sl.ab(g), sr.ab(g));
                 let gl = (al / (ppv + bl)).sqrt();
                 let gr = (ar / (ppv + br)).sqrt();
                 (gl * l.p + gr * r.p - du) / (gl + gr)
@@ -594,8 +603,8 @@ impl Exact {
         let rare_scale = sl.f_rare + sr.f_rare;
         let mut residual = f64::INFINITY;
         for it in 1..=self.max_iter {
-            let (fl, dfl, ddfl) = sl.f(p, &g);
-            let (fr, dfr, ddfr) = sr.f(p, &g);
+            let (fl, dfl, ddfl) = sl.f(p, g);
+            let (fr, dfr, ddfr) = sr.f(p, g);
             let f = fl + fr + du;
             let inv_df = one / (dfl + dfr);
             let p_newton = p - f * inv_df;
@@ -670,13 +679,23 @@ impl<T: Real> RiemannSolver<T> for Exact {
         let g = Gas::new(gamma, self.tol);
         let mut answered = [false; N];
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
+        let avx2 = std::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx2 = false;
+        if avx2 {
             // SAFETY: the CPU has AVX2, the only feature `direct_lanes_avx2` enables.
-            unsafe { direct_lanes_avx2(left, right, &g, out, &mut answered) };
-            return super::solve_unanswered(self, left, right, gamma, &answered, out);
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                direct_lanes_avx2(left, right, &g, out, &mut answered)
+            };
+        } else {
+            direct_lanes(left, right, &g, out, &mut answered);
         }
-        direct_lanes(left, right, &g, out, &mut answered);
-        super::solve_unanswered(self, left, right, gamma, &answered, out)
+        // The other lanes by the scalar path, with the batch's constants of γ.
+        super::solve_unanswered(left, right, &answered, out, |l, r| {
+            check_input_fast(l, r, gamma)?;
+            self.solve_in(l, r, &g).map(|(s, _)| s)
+        })
     }
 }
 

@@ -210,22 +210,23 @@ pub trait RiemannSolver<T: Real>: Copy + Send + Sync + 'static {
         gamma: T,
         out: &mut StarLanes<T, N>,
     ) -> Result<(), (usize, RiemannFailure)> {
-        solve_unanswered(self, left, right, gamma, &[false; N], out)
+        solve_unanswered(left, right, &[false; N], out, |l, r| {
+            self.solve(l, r, gamma)
+        })
     }
 }
 
 /// `solve` for the lanes not `answered`, in lane order: the first failure ends it.
 #[inline(always)]
-fn solve_unanswered<T: Real, S: RiemannSolver<T>, const N: usize>(
-    solver: &S,
+fn solve_unanswered<T: Real, const N: usize>(
     left: &StateLanes<T, N>,
     right: &StateLanes<T, N>,
-    gamma: T,
     answered: &[bool; N],
     out: &mut StarLanes<T, N>,
+    solve: impl Fn(&State<T>, &State<T>) -> Result<Star<T>, RiemannFailure>,
 ) -> Result<(), (usize, RiemannFailure)> {
     for (k, _) in answered.iter().enumerate().filter(|(_, a)| !**a) {
-        let s = solver.solve(&left.lane(k), &right.lane(k), gamma);
+        let s = solve(&left.lane(k), &right.lane(k));
         let s = s.map_err(|failure| (k, failure))?;
         out.p[k] = s.p;
         out.u[k] = s.u;
