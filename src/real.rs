@@ -179,3 +179,15 @@ pub(crate) fn poly9<T: Real>(x: T, c: &[T; 9]) -> T {
     }
     (p03 + x4 * (p45 + x2 * (c[6] + c[7] * x))) + (x4 * x4) * c[8]
 }
+
+/// Pseudo-random numbers uniform in [0, 1) from a xorshift generator seeded with `seed`
+/// (non-zero), for the unit tests' random batches.
+#[cfg(test)]
+pub(crate) fn uniform_draws(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

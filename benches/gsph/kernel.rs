@@ -53,9 +53,51 @@ fn bench_exp(c: &mut Criterion) {
     g.finish();
 }
 
+/// The Gaussian pair derivatives (W'(r, h_i), W'(r, h_j)) of the I02 force loop at √2 h, over
+/// r across the support and h_j/h_i ∈ [0.95, 1.05]: pair by pair (`dw_dr_pair_inv_h`) against
+/// batches of 8 (`dw_dr_pair_inv_h_batch`).
+fn bench_pair(c: &mut Criterion) {
+    const LANES: usize = 8;
+    let k = Gaussian;
+    let hinv_i = 1.0 / std::f64::consts::SQRT_2;
+    let rs: Vec<f64> = (0..N).map(|i| 4.2 * (i as f64 + 0.5) / N as f64).collect();
+    let hj: Vec<f64> = (0..N)
+        .map(|i| hinv_i / (0.95 + 0.1 * ((i * 37) % N) as f64 / N as f64))
+        .collect();
+    let mut g = c.benchmark_group("kernel/pair_dw_dr/gaussian/2d");
+    g.throughput(Throughput::Elements(N as u64));
+    g.bench_function("pair", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for (&r, &hj) in black_box(&rs).iter().zip(black_box(&hj)) {
+                let (a, b) = k.dw_dr_pair_inv_h::<2>(r, hinv_i, hj);
+                acc += a + b;
+            }
+            acc
+        })
+    });
+    g.bench_function(format!("lanes{LANES}"), |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for (r, hj) in black_box(&rs)
+                .chunks_exact(LANES)
+                .zip(black_box(&hj).chunks_exact(LANES))
+            {
+                let (r, hj): (&[f64; LANES], &[f64; LANES]) =
+                    (r.try_into().unwrap(), hj.try_into().unwrap());
+                let (a, b) = k.dw_dr_pair_inv_h_batch::<2, LANES>(r, hinv_i, hj);
+                acc += a.iter().zip(&b).map(|(a, b)| a + b).sum::<f64>();
+            }
+            acc
+        })
+    });
+    g.finish();
+}
+
 /// Registers the kernel benchmarks.
 pub fn benches(c: &mut Criterion) {
     bench_exp(c);
+    bench_pair(c);
     bench_one(c, Gaussian);
     bench_one(c, CubicSpline);
     bench_one(c, WendlandC2);

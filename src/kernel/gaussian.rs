@@ -105,6 +105,23 @@ impl<T: Real> Kernel<T> for Gaussian {
         let s = s * pow_d::<T, D>(hinv) * hinv;
         lanes(&df, |d| s * d)
     }
+    /// Both derivatives of [`Kernel::dw_dr_pair_inv_h`] lane by lane, each with `exp` from
+    /// [`Real::exp_lanes`] (within 2 ulp; no series for the second one).
+    #[inline(always)]
+    fn dw_dr_pair_inv_h_batch<const D: usize, const N: usize>(
+        &self,
+        r: &[T; N],
+        hinv_i: T,
+        hinv_j: &[T; N],
+    ) -> ([T; N], [T; N]) {
+        const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, the only feature `pair_batch_avx2` enables.
+            return unsafe { pair_batch_avx2::<T, D, N>(r, hinv_i, hinv_j) };
+        }
+        pair_batch::<T, D, N>(r, hinv_i, hinv_j)
+    }
     /// `(f, f')` lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
     #[inline(always)]
     fn f_df_batch<const N: usize>(&self, q: &[T; N], _dim: usize) -> ([T; N], [T; N]) {
@@ -133,6 +150,41 @@ impl<T: Real> Kernel<T> for Gaussian {
     }
 }
 
+/// [`Gaussian`]'s [`Kernel::dw_dr_pair_inv_h_batch`]: both derivatives by
+/// [`Kernel::dw_dr_inv_h_batch`]'s expressions.
+#[inline(always)]
+fn pair_batch<T: Real, const D: usize, const N: usize>(
+    r: &[T; N],
+    hinv_i: T,
+    hinv_j: &[T; N],
+) -> ([T; N], [T; N]) {
+    let k = Gaussian;
+    let dwi = k.dw_dr_inv_h_batch::<D, N>(r, hinv_i);
+    let mut q_j = [T::zero(); N];
+    for l in 0..N {
+        q_j[l] = r[l] * hinv_j[l];
+    }
+    let (_, df_j) = k.f_df_batch(&q_j, D);
+    let s: T = Kernel::<T>::sigma(&k, D);
+    let mut dwj = [T::zero(); N];
+    for l in 0..N {
+        dwj[l] = s * pow_d::<T, D>(hinv_j[l]) * hinv_j[l] * df_j[l];
+    }
+    (dwi, dwj)
+}
+
+/// [`pair_batch`] compiled for AVX2, chosen at run time: the same operations in the same
+/// order (Rust contracts no multiply and add into an FMA), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn pair_batch_avx2<T: Real, const D: usize, const N: usize>(
+    r: &[T; N],
+    hinv_i: T,
+    hinv_j: &[T; N],
+) -> ([T; N], [T; N]) {
+    pair_batch::<T, D, N>(r, hinv_i, hinv_j)
+}
+
 /// `1/k!`, `k = 0..=8`: the Taylor polynomial of `exp` of degree 8.
 const EXP_TAYLOR: [f64; 9] = [
     1.0,
@@ -145,3 +197,34 @@ const EXP_TAYLOR: [f64; 9] = [
     1.0 / 5040.0,
     1.0 / 40320.0,
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 copy of [`pair_batch`] gives the portable one's bits, on a grid of q_i over the
+    /// support and beyond and h_j/h_i ∈ [0.5, 2], in f64 and f32, D = 1, 2, 3.
+    #[test]
+    fn avx2_pair_batch_is_the_portable_one() {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            fn check<T: Real, const D: usize>() {
+                for a in 0..200 {
+                    let hinv_i = T::c(1.0 / 0.7);
+                    let r: [T; 8] = std::array::from_fn(|l| T::c(0.0025 * (8 * a + l) as f64));
+                    let hinv_j: [T; 8] =
+                        std::array::from_fn(|l| hinv_i * T::c(0.5 + 0.2 * ((a + l) % 8) as f64));
+                    let x = pair_batch::<T, D, 8>(&r, hinv_i, &hinv_j);
+                    // SAFETY: the CPU has AVX2, checked above.
+                    let y = unsafe { pair_batch_avx2::<T, D, 8>(&r, hinv_i, &hinv_j) };
+                    assert_eq!(x, y, "r {:?}", r);
+                }
+            }
+            check::<f64, 1>();
+            check::<f64, 2>();
+            check::<f64, 3>();
+            check::<f32, 2>();
+            check::<f32, 3>();
+        }
+    }
+}

@@ -108,6 +108,23 @@ pub trait Kernel<T: Real>: Copy + Send + Sync + 'static {
         )
     }
 
+    /// [`Kernel::dw_dr_pair_inv_h`] for a batch of `N` pairs of one particle i (lane by lane):
+    /// separations `r`, `1/h_i` and the neighbours' `1/h_j`. Kernels override it to keep the
+    /// lanes in vector registers.
+    #[inline(always)]
+    fn dw_dr_pair_inv_h_batch<const D: usize, const N: usize>(
+        &self,
+        r: &[T; N],
+        hinv_i: T,
+        hinv_j: &[T; N],
+    ) -> ([T; N], [T; N]) {
+        let (mut dwi, mut dwj) = ([T::zero(); N], [T::zero(); N]);
+        for k in 0..N {
+            (dwi[k], dwj[k]) = self.dw_dr_pair_inv_h::<D>(r[k], hinv_i, hinv_j[k]);
+        }
+        (dwi, dwj)
+    }
+
     /// [`Kernel::dw_dr_inv_h`] for a batch of `N` separations at one `1/h` (lane by lane);
     /// kernels override it to keep the lanes in vector registers.
     #[inline(always)]

@@ -709,13 +709,7 @@ mod tests {
     fn avx2_lanes_answer_as_the_portable_ones() {
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx2") {
-            let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-            let mut unit = move || {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
-                (seed >> 11) as f64 / (1u64 << 53) as f64
-            };
+            let mut unit = crate::real::uniform_draws(0x2545_f491_4f6c_dd1d_u64);
             let mut answered_total = 0;
             for batch in 0..4000 {
                 let g = Gas::<f64>::new(1.05 + 1.95 * unit(), 1e-10);

@@ -31,7 +31,6 @@ use rayon::prelude::*;
 use super::gradients::{Gradients, Wanted};
 use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density};
-use crate::domain::Image;
 use crate::error::{Error, Result, positive};
 use crate::interpolant::{DensityInterpolant, PairLine, Point};
 use crate::kernel::Kernel;
@@ -317,20 +316,17 @@ where
         };
         let once = PairOnce::new(nb);
 
-        // Pass 1: the pairs each particle owns, their Riemann problems solved in batches of
-        // `LANES` (entries without a term keep the fill, zero).
+        // Pass 1: the pairs each particle owns, gathered and evaluated in batches of `LANES`
+        // (entries without a term keep the fill, zero).
         let zero = (T::zero(), T::zero());
         nb.try_for_each_entries(pairs, zero, |i, mut slots| -> Result<()> {
-            let mut batch = Batch::default();
+            let (a, mut batch) = (&pk[i], Batch::default());
             for pair in nb.pairs(i, pk) {
-                if once.owns(i, &pair)
-                    && let Some(problem) = self.pair_problem(&step, i, pk, &pair)
-                    && batch.push(pair.entry, pair.j, &problem)
-                {
-                    batch.solve(&self.solver, step.gamma, i, &mut slots)?;
+                if once.owns(i, &pair) && self.gather(&mut batch, a, &pk[pair.j], &pair) {
+                    self.finish(&step, i, a, &mut batch, &mut slots)?;
                 }
             }
-            batch.solve(&self.solver, step.gamma, i, &mut slots)
+            self.finish(&step, i, a, &mut batch, &mut slots)
         })?;
         // Pass 2: sum every entry, owned or read from the reverse entry (P* B is symmetric,
         // u* changes sign with e).
@@ -369,251 +365,451 @@ struct PairStep<T> {
     shock: Option<T>,
 }
 
-/// A pair up to its Riemann problem: the states along e = x_ij / r (left = j, right = i), the
-/// kernel bracket B_ij and 1/r.
-#[derive(Clone, Copy, Debug)]
-struct PairProblem<T> {
-    left: State<T>,
-    right: State<T>,
-    bracket: T,
-    inv_r: T,
-}
-
-/// Lanes of the batched Riemann solves of the force loop.
+/// Lanes of the batched pair evaluations of the force loop.
 const LANES: usize = 8;
 
-/// Owned pairs of one particle whose Riemann problems are solved together
-/// ([`RiemannSolver::solve_lanes`]), with what their terms need after the solve.
+/// Owned pairs of one particle i, one lane each (structure of arrays), gathered from the two
+/// records up to what the pair term needs: j's values, the normal velocities and the slopes
+/// along e = x_ij / r. The interpolant, the reconstruction, the Riemann solve and the kernel
+/// bracket then run lane by lane ([`Gsph::finish`]).
 #[derive(Clone, Copy, Debug)]
 struct Batch<T: Real> {
     len: usize,
-    left: StateLanes<T, LANES>,
-    right: StateLanes<T, LANES>,
-    bracket: [T; LANES],
+    /// Neighbour j's ρ, P, c, 1/ρ, h and 1/(σ h).
+    rho_j: [T; LANES],
+    p_j: [T; LANES],
+    c_j: [T; LANES],
+    vol_j: [T; LANES],
+    h_j: [T; LANES],
+    inv_h_j: [T; LANES],
+    /// v_j·e (left) and v_i·e (right).
+    u_l: [T; LANES],
+    u_r: [T; LANES],
+    r: [T; LANES],
     inv_r: [T; LANES],
+    /// Slopes along e at i and at j: ∇ρ·e, ∇P·e and e·(∇v)·e (zero where not needed).
+    rho_i_s: [T; LANES],
+    rho_j_s: [T; LANES],
+    p_i_s: [T; LANES],
+    p_j_s: [T; LANES],
+    u_i_s: [T; LANES],
+    u_j_s: [T; LANES],
     entry: [usize; LANES],
     j: [usize; LANES],
 }
 
 impl<T: Real> Default for Batch<T> {
     fn default() -> Self {
+        let z = [T::zero(); LANES];
         Batch {
             len: 0,
-            left: StateLanes::default(),
-            right: StateLanes::default(),
-            bracket: [T::zero(); LANES],
-            inv_r: [T::zero(); LANES],
+            rho_j: z,
+            p_j: z,
+            c_j: z,
+            vol_j: z,
+            h_j: z,
+            inv_h_j: z,
+            u_l: z,
+            u_r: z,
+            r: z,
+            inv_r: z,
+            rho_i_s: z,
+            rho_j_s: z,
+            p_i_s: z,
+            p_j_s: z,
+            u_i_s: z,
+            u_j_s: z,
             entry: [0; LANES],
             j: [0; LANES],
         }
     }
 }
 
-impl<T: Real> Batch<T> {
-    /// Adds the problem of entry `entry` (neighbour j); true when the batch is full.
-    #[inline(always)]
-    fn push(&mut self, entry: usize, j: usize, problem: &PairProblem<T>) -> bool {
-        let k = self.len;
-        self.left.set(k, &problem.left);
-        self.right.set(k, &problem.right);
-        self.bracket[k] = problem.bracket;
-        self.inv_r[k] = problem.inv_r;
-        self.entry[k] = entry;
-        self.j[k] = j;
-        self.len += 1;
-        self.len == LANES
-    }
-
-    /// Solves the batch (empty lanes repeat the first problem) and writes each entry's term
-    /// (P* B / r, P* B u*), then empties the batch.
-    #[inline(always)]
-    fn solve<S: RiemannSolver<T>>(
-        &mut self,
-        solver: &S,
-        gamma: T,
-        i: usize,
-        slots: &mut EntrySlots<'_, (T, T)>,
-    ) -> Result<()> {
-        let n = self.len;
-        if n == 0 {
-            return Ok(());
-        }
-        for k in n..LANES {
-            self.left.set(k, &self.left.lane(0));
-            self.right.set(k, &self.right.lane(0));
-            self.j[k] = self.j[0];
-        }
-        let mut star = StarLanes::default();
-        solver
-            .solve_lanes(&self.left, &self.right, gamma, &mut star)
-            .map_err(|(k, failure)| Error::Riemann {
-                i,
-                j: self.j[k],
-                failure,
-                when: None,
-            })?;
-        for k in 0..n {
-            let f = star.p[k] * self.bracket[k];
-            slots[self.entry[k]] = (f * self.inv_r[k], f * star.u[k]);
-        }
-        self.len = 0;
-        Ok(())
-    }
+/// A batch's Riemann states (left = j, right = i) and volumes V²_ij(h_i), V²_ij(h_j).
+#[derive(Clone, Copy, Debug, Default)]
+struct LaneStates<T: Real> {
+    left: StateLanes<T, LANES>,
+    right: StateLanes<T, LANES>,
+    v2_i: [T; LANES],
+    v2_j: [T; LANES],
 }
 
 impl<K, I, S, L> Gsph<K, I, S, L> {
-    /// The Riemann problem of particle i's entry `pair` (neighbour b = pk[j] seen through the
-    /// pair's image), whose solution P*, u* gives the pair term (P*_ij B_ij / r, P*_ij B_ij u*_ij)
-    /// with B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j): the pair adds
-    /// −m_j (P* B / r) x_ij to dv_i/dt and −m_j P* B u* to the work. `None` for r = 0 or when
-    /// both kernels vanish. The problem lies along e = x_ij / r between j (left) and i (right),
-    /// with the states of [`reconstruct`] at second order.
+    /// Adds particle i's entry `pair` (neighbour b = pk[j] seen through the pair's image) to
+    /// the batch; true when the batch is full. Skipped for r = 0 and when r lies outside both
+    /// kernels' supports (no term).
     #[inline(always)]
-    fn pair_problem<T: Real, const D: usize>(
+    fn gather<T: Real, const D: usize>(
+        &self,
+        batch: &mut Batch<T>,
+        a: &Packed<T, D>,
+        b: &Packed<T, D>,
+        pair: &Pair<'_, T, D>,
+    ) -> bool
+    where
+        K: Kernel<T>,
+        I: DensityInterpolant<T>,
+    {
+        let (im, r) = (pair.image, pair.r);
+        if r <= T::zero() || r * a.inv_h.min(b.inv_h) >= self.kernel.support() {
+            return false;
+        }
+        let second = self.order == Order::Second;
+        let inv_r = T::one() / r;
+        let e = pair.xij * inv_r;
+        let k = batch.len;
+        let zero = T::zero();
+        (batch.rho_i_s[k], batch.rho_j_s[k]) = if I::NEEDS_SLOPES || second {
+            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
+        } else {
+            (zero, zero)
+        };
+        if second {
+            batch.p_i_s[k] = a.grad_p.dot(&e);
+            batch.p_j_s[k] = im.vector(&b.grad_p).dot(&e);
+            batch.u_i_s[k] = e.dot(&(a.grad_v * e));
+            batch.u_j_s[k] = e.dot(&(im.tensor(&b.grad_v) * e));
+        }
+        batch.rho_j[k] = b.rho;
+        batch.p_j[k] = b.p;
+        batch.c_j[k] = b.c;
+        batch.vol_j[k] = b.inv_rho;
+        batch.h_j[k] = b.h;
+        batch.inv_h_j[k] = b.inv_h;
+        batch.u_l[k] = im.vector(&b.v).dot(&e);
+        batch.u_r[k] = a.v.dot(&e);
+        batch.r[k] = r;
+        batch.inv_r[k] = inv_r;
+        batch.entry[k] = pair.entry;
+        batch.j[k] = pair.j;
+        batch.len += 1;
+        batch.len == LANES
+    }
+
+    /// Evaluates the batch of particle i (`a` its record) and writes each entry's term
+    /// (P* B / r, P* B u*), then empties the batch. The pair term: the Riemann problem along e
+    /// between j (left) and i (right), first order or reconstructed ([`reconstruct`]), whose
+    /// P*, u* give −m_j (P* B / r) x_ij in dv_i/dt and −m_j P* B u* in the work, with
+    /// B_ij = V²_ij(h_i) W'(r, σh_i) + V²_ij(h_j) W'(r, σh_j). The states of empty lanes repeat
+    /// the first problem's; a failed solve names the first failing pair in list order.
+    #[inline(always)]
+    fn finish<T: Real, const D: usize>(
         &self,
         step: &PairStep<T>,
         i: usize,
-        pk: &[Packed<T, D>],
-        pair: &Pair<'_, T, D>,
-    ) -> Option<PairProblem<T>>
+        a: &Packed<T, D>,
+        batch: &mut Batch<T>,
+        slots: &mut EntrySlots<'_, (T, T)>,
+    ) -> Result<()>
     where
         K: Kernel<T>,
         I: DensityInterpolant<T>,
         S: RiemannSolver<T>,
         L: Limiter<T>,
     {
-        let (j, im, r) = (pair.j, pair.image, pair.r);
-        let (a, b) = (&pk[i], &pk[j]);
-        if r <= T::zero() {
-            return None;
+        let n = batch.len;
+        if n == 0 {
+            return Ok(());
         }
-        let (dwi, dwj) = self.kernel.dw_dr_pair_inv_h::<D>(r, a.inv_h, b.inv_h);
-        if dwi == T::zero() && dwj == T::zero() {
-            return None;
-        }
-        let second = self.order == Order::Second;
-        let inv_r = T::one() / r;
-        let e = pair.xij * inv_r;
-        let (vol_i, vol_j) = (a.inv_rho, b.inv_rho);
-        let grad_rho = if I::NEEDS_SLOPES || second {
-            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
+        let mut st = LaneStates::default();
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, the only feature `lane_states_avx2` enables.
+            unsafe { self.lane_states_avx2(step, a, batch, &mut st) };
         } else {
-            (T::zero(), T::zero())
-        };
-        let line = PairLine {
-            v_i: vol_i,
-            v_j: vol_j,
-            dv_i: -grad_rho.0 * vol_i * vol_i,
-            dv_j: -grad_rho.1 * vol_j * vol_j,
-            r,
-        };
-        let vols = self.interpolant.volumes(&line, a.h, b.h);
-        let u_r = a.v.dot(&e);
-        let u_l = im.vector(&b.v).dot(&e);
-        let mut states = (
-            State {
-                rho: b.rho,
-                p: b.p,
-                u: u_l,
-            },
-            State {
-                rho: a.rho,
-                p: a.p,
-                u: u_r,
-            },
-        );
-        let first_only = match step.shock {
-            Some(f) => u_l - u_r > f * a.c.min(b.c),
-            None => false,
-        };
-        if second && !first_only {
-            let slopes = PairSlopes {
-                e,
-                r,
-                inv_r,
-                s_star: vols.s_star,
-                grad_rho,
-            };
-            states = reconstruct(
-                &self.limiter,
-                step.dt,
-                step.shock.is_some(),
-                a,
-                b,
-                im,
-                &slopes,
-                states,
-            );
+            self.lane_states(step, a, batch, &mut st);
         }
-        let (left, right) = states;
-        Some(PairProblem {
-            left,
-            right,
-            bracket: vols.v2_i * dwi + vols.v2_j * dwj,
-            inv_r,
-        })
+        #[cfg(not(target_arch = "x86_64"))]
+        self.lane_states(step, a, batch, &mut st);
+        for k in n..LANES {
+            st.left.set(k, &st.left.lane(0));
+            st.right.set(k, &st.right.lane(0));
+        }
+        let mut star = StarLanes::default();
+        self.solver
+            .solve_lanes(&st.left, &st.right, step.gamma, &mut star)
+            .map_err(|(k, failure)| Error::Riemann {
+                i,
+                j: batch.j[k.min(n - 1)],
+                failure,
+                when: None,
+            })?;
+        let (dwi, dwj) =
+            (self.kernel).dw_dr_pair_inv_h_batch::<D, LANES>(&batch.r, a.inv_h, &batch.inv_h_j);
+        for k in 0..n {
+            let f = star.p[k] * (st.v2_i[k] * dwi[k] + st.v2_j[k] * dwj[k]);
+            slots[batch.entry[k]] = (f * batch.inv_r[k], f * star.u[k]);
+        }
+        batch.len = 0;
+        Ok(())
+    }
+
+    /// The batch's volumes ([`DensityInterpolant::volumes`]) and Riemann states, lane by lane
+    /// (empty lanes hold what their inputs give).
+    #[inline(always)]
+    fn lane_states<T: Real, const D: usize>(
+        &self,
+        step: &PairStep<T>,
+        a: &Packed<T, D>,
+        b: &Batch<T>,
+        out: &mut LaneStates<T>,
+    ) where
+        I: DensityInterpolant<T>,
+        L: Limiter<T>,
+    {
+        let second = self.order == Order::Second;
+        for k in 0..LANES {
+            let (v_i, v_j) = (a.inv_rho, b.vol_j[k]);
+            let line = PairLine {
+                v_i,
+                v_j,
+                dv_i: -b.rho_i_s[k] * v_i * v_i,
+                dv_j: -b.rho_j_s[k] * v_j * v_j,
+                r: b.r[k],
+            };
+            let vols = self.interpolant.volumes(&line, a.h, b.h_j[k]);
+            let (u_l, u_r) = (b.u_l[k], b.u_r[k]);
+            let first = (
+                State {
+                    rho: b.rho_j[k],
+                    p: b.p_j[k],
+                    u: u_l,
+                },
+                State {
+                    rho: a.rho,
+                    p: a.p,
+                    u: u_r,
+                },
+            );
+            let (left, right) = if second {
+                let first_only = match step.shock {
+                    Some(f) => u_l - u_r > f * a.c.min(b.c_j[k]),
+                    None => false,
+                };
+                let line = PairSlopes {
+                    c: (a.c, b.c_j[k]),
+                    r: b.r[k],
+                    inv_r: b.inv_r[k],
+                    s_star: vols.s_star,
+                    rho: (b.rho_i_s[k], b.rho_j_s[k]),
+                    p: (b.p_i_s[k], b.p_j_s[k]),
+                    u: (b.u_i_s[k], b.u_j_s[k]),
+                };
+                let rec = reconstruct(&self.limiter, step.dt, step.shock.is_some(), &line, first);
+                if first_only { first } else { rec }
+            } else {
+                first
+            };
+            out.left.set(k, &left);
+            out.right.set(k, &right);
+            out.v2_i[k] = vols.v2_i;
+            out.v2_j[k] = vols.v2_j;
+        }
+    }
+
+    /// [`Gsph::lane_states`] compiled for AVX2, chosen at run time: the same operations in the
+    /// same order (Rust contracts no multiply and add into an FMA), so the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn lane_states_avx2<T: Real, const D: usize>(
+        &self,
+        step: &PairStep<T>,
+        a: &Packed<T, D>,
+        b: &Batch<T>,
+        out: &mut LaneStates<T>,
+    ) where
+        I: DensityInterpolant<T>,
+        L: Limiter<T>,
+    {
+        self.lane_states(step, a, b, out)
     }
 }
 
-/// The pair geometry the reconstruction reads: e = x_ij / r, r, 1/r, the interface s* from
-/// the pair midpoint towards i, and the density slopes along e (∇ρ_i·e, ∇ρ_j·e).
+/// What the reconstruction of one pair reads: the sound speeds (c_i, c_j), r, 1/r, the
+/// interface s* from the pair midpoint towards i, and the slopes along e at i and at j of ρ,
+/// P and the normal velocity (∇q·e, e·(∇v)·e).
 #[derive(Clone, Copy, Debug)]
-struct PairSlopes<T: Real, const D: usize> {
-    e: SVector<T, D>,
+struct PairSlopes<T> {
+    c: (T, T),
     r: T,
     inv_r: T,
     s_star: T,
-    grad_rho: (T, T),
+    rho: (T, T),
+    p: (T, T),
+    u: (T, T),
 }
 
 /// I02's second-order, limited, time-centred Riemann states (left = j, right = i) from the
 /// first-order ones: for q = ρ, P and the normal velocity u,
 /// q_R = q_i + q'_i (s* − Δs/2 + τ_i/2), q_L = q_j + q'_j (s* + Δs/2 − τ_j/2),
-/// τ_k = min(c_k Δt, Δs), Δs = r, with the slopes q'_k (∇q_k·e, and e·(∇v)_k·e for u) limited
-/// by `limiter` acting on q'_k Δs against Δq = q_i − q_j. A traced ρ or P that is not positive
-/// falls back to the particle value. With `zero_opposite_slopes` (the I02 constraints) velocity
-/// slopes of opposite sign are zeroed.
+/// τ_k = min(c_k Δt, Δs), Δs = r, with the slopes q'_k limited by `limiter` acting on q'_k Δs
+/// against Δq = q_i − q_j. A traced ρ or P that is not positive falls back to the particle
+/// value. With `zero_opposite_slopes` (the I02 constraints) velocity slopes of opposite sign
+/// are zeroed.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn reconstruct<T: Real, const D: usize, L: Limiter<T>>(
+fn reconstruct<T: Real, L: Limiter<T>>(
     limiter: &L,
     dt: T,
     zero_opposite_slopes: bool,
-    a: &Packed<T, D>,
-    b: &Packed<T, D>,
-    im: &Image<T, D>,
-    g: &PairSlopes<T, D>,
-    (mut left, mut right): (State<T>, State<T>),
+    g: &PairSlopes<T>,
+    (first_l, first_r): (State<T>, State<T>),
 ) -> (State<T>, State<T>) {
     let half = T::c(0.5);
-    let (e, r, inv_r) = (&g.e, g.r, g.inv_r);
-    let (u_l, u_r) = (left.u, right.u);
-    let tau_i = (a.c * dt).min(r);
-    let tau_j = (b.c * dt).min(r);
+    let (r, inv_r) = (g.r, g.inv_r);
+    let tau_i = (g.c.0 * dt).min(r);
+    let tau_j = (g.c.1 * dt).min(r);
     let off_r = g.s_star - half * r + half * tau_i;
     let off_l = g.s_star + half * r - half * tau_j;
-    let lim = |dq: T, gi: T, gj: T| {
+    let lim = |dq: T, (gi, gj): (T, T)| {
         (
             limiter.limit(dq, gi * r) * inv_r,
             limiter.limit(dq, gj * r) * inv_r,
         )
     };
-    let (grho_i, grho_j) = g.grad_rho;
-    let (si, sj) = lim(a.rho - b.rho, grho_i, grho_j);
-    right.rho = traced(a.rho, si, off_r, true);
-    left.rho = traced(b.rho, sj, off_l, true);
-    let (gpi, gpj) = (a.grad_p.dot(e), im.vector(&b.grad_p).dot(e));
-    let (si, sj) = lim(a.p - b.p, gpi, gpj);
-    right.p = traced(a.p, si, off_r, true);
-    left.p = traced(b.p, sj, off_l, true);
-    let gui = e.dot(&(a.grad_v * e));
-    let guj = e.dot(&(im.tensor(&b.grad_v) * e));
-    let (mut si, mut sj) = lim(u_r - u_l, gui, guj);
+    let (q_l, q_r) = (first_l, first_r);
+    let (si, sj) = lim(q_r.rho - q_l.rho, g.rho);
+    let (rho_r, rho_l) = (
+        traced(q_r.rho, si, off_r, true),
+        traced(q_l.rho, sj, off_l, true),
+    );
+    let (si, sj) = lim(q_r.p - q_l.p, g.p);
+    let (p_r, p_l) = (
+        traced(q_r.p, si, off_r, true),
+        traced(q_l.p, sj, off_l, true),
+    );
+    let (mut si, mut sj) = lim(q_r.u - q_l.u, g.u);
     if zero_opposite_slopes && si * sj < T::zero() {
         si = T::zero();
         sj = T::zero();
     }
-    right.u = traced(u_r, si, off_r, false);
-    left.u = traced(u_l, sj, off_l, false);
-    (left, right)
+    let (u_r, u_l) = (
+        traced(q_r.u, si, off_r, false),
+        traced(q_l.u, sj, off_l, false),
+    );
+    (
+        State {
+            rho: rho_l,
+            p: p_l,
+            u: u_l,
+        },
+        State {
+            rho: rho_r,
+            p: p_r,
+            u: u_r,
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interpolant::{Cubic, Linear};
+    use crate::kernel::Gaussian;
+    use crate::limiter::{Mc, VanLeerLimiter};
+    use crate::riemann::Exact;
+
+    /// Pseudo-random batches (states and slopes over orders of magnitude, slopes of both signs,
+    /// near-zero separations, traced values that turn negative): the AVX2 copy of
+    /// [`Gsph::lane_states`] gives the portable one's states and volumes bit for bit, for the
+    /// linear and cubic interpolants, three limiters, first and second order, with and without
+    /// the I02 constraints (`PairStep::shock`), in f64 and f32.
+    #[test]
+    fn avx2_lane_states_are_the_portable_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            fn check<T: Real, I: DensityInterpolant<T>, L: Limiter<T>>(
+                s: &Gsph<Gaussian, I, Exact, L>,
+            ) {
+                let mut unit = crate::real::uniform_draws(0x9e37_79b9_7f4a_7c15_u64);
+                // A value of magnitude 10^(±spread), positive or of either sign.
+                let mut draw = |spread: f64, signed: bool| {
+                    let m = T::c(10f64.powf(spread * (2.0 * unit() - 1.0)));
+                    if signed { m * T::c(unit() - 0.5) } else { m }
+                };
+                for batch in 0..500 {
+                    let spread = [1e-3, 0.3, 2.0][batch % 3];
+                    let a = Packed::<T, 2> {
+                        x: SVector::zeros(),
+                        v: SVector::zeros(),
+                        grad_rho: SVector::zeros(),
+                        grad_p: SVector::zeros(),
+                        grad_v: SMatrix::zeros(),
+                        m: T::one(),
+                        h: draw(spread, false),
+                        inv_h: draw(spread, false),
+                        rho: draw(spread, false),
+                        inv_rho: draw(spread, false),
+                        p: draw(spread, false),
+                        c: draw(spread, false),
+                    };
+                    let mut b = Batch::<T>::default();
+                    for k in 0..LANES {
+                        for lane in [
+                            &mut b.rho_j,
+                            &mut b.p_j,
+                            &mut b.c_j,
+                            &mut b.vol_j,
+                            &mut b.h_j,
+                            &mut b.inv_h_j,
+                            &mut b.inv_r,
+                        ] {
+                            lane[k] = draw(spread, false);
+                        }
+                        b.r[k] = if k == 3 {
+                            T::c(1e-12)
+                        } else {
+                            draw(spread, false)
+                        };
+                        for lane in [
+                            &mut b.u_l,
+                            &mut b.u_r,
+                            &mut b.rho_i_s,
+                            &mut b.rho_j_s,
+                            &mut b.p_i_s,
+                            &mut b.p_j_s,
+                            &mut b.u_i_s,
+                            &mut b.u_j_s,
+                        ] {
+                            lane[k] = draw(spread, true);
+                        }
+                    }
+                    let step = PairStep {
+                        gamma: T::c(5.0 / 3.0),
+                        dt: draw(spread, false),
+                        shock: (batch % 2 == 0).then(|| T::c(0.5)),
+                    };
+                    let (mut x, mut y) = (LaneStates::default(), LaneStates::default());
+                    s.lane_states(&step, &a, &b, &mut x);
+                    // SAFETY: the CPU has AVX2, checked above.
+                    unsafe { s.lane_states_avx2(&step, &a, &b, &mut y) };
+                    let bits = |z: &LaneStates<T>| {
+                        let lanes = [
+                            z.left.rho,
+                            z.left.p,
+                            z.left.u,
+                            z.right.rho,
+                            z.right.p,
+                            z.right.u,
+                            z.v2_i,
+                            z.v2_j,
+                        ];
+                        lanes.map(|l| l.map(|v| v.to_f64().to_bits()))
+                    };
+                    assert_eq!(bits(&x), bits(&y), "batch {batch}");
+                }
+            }
+            fn all<T: Real>() {
+                for order in [Order::First, Order::Second] {
+                    let s = Gsph::i02(Gaussian, Linear, Exact::default(), order, 1.2);
+                    check::<T, _, _>(&s);
+                    check::<T, _, _>(&s.with_limiter(Mc));
+                    let c = Gsph::i02(Gaussian, Cubic::new(), Exact::default(), order, 1.2)
+                        .with_limiter(VanLeerLimiter);
+                    check::<T, _, _>(&c);
+                }
+            }
+            all::<f64>();
+            all::<f32>();
+        }
+    }
 }

@@ -556,6 +556,74 @@ fn pair_derivative_matches_two_single_derivatives() {
     all_kernels_dims!(run);
 }
 
+/// `dw_dr_pair_inv_h_batch` against two `dw_dr_inv_h` calls per lane: bit for bit for every
+/// kernel but the Gaussian (the default method, with the scalar pair derivative); for the
+/// Gaussian within 4 ε relative, both values each: its lanes take `exp` from `Real::exp_lanes`
+/// (within 2 ulp, i.e. 2 ε relative) and the three products after it round on their own (ε/2
+/// each). Eight pairs per batch, h_j anywhere in [0.1, 10] h_i or within ±10 %, q_i over the
+/// support and beyond.
+fn pair_batch_prop<K: Kernel<f64> + Default, const D: usize>(
+    hs: u32,
+    qa: [u32; 8],
+    ra: [u32; 8],
+) -> bool {
+    let k = K::default();
+    let h_i = h_of(hs);
+    let r: [f64; 8] = std::array::from_fn(|l| q_of(&k, qa[l]) * h_i);
+    let hinv_j: [f64; 8] = std::array::from_fn(|l| {
+        let h_j = if ra[l].is_multiple_of(2) {
+            h_i * (1.0 + 0.2 * (unit(ra[l]) - 0.5))
+        } else {
+            h_of(ra[l])
+        };
+        1.0 / h_j
+    });
+    let (a, b) = k.dw_dr_pair_inv_h_batch::<D, 8>(&r, 1.0 / h_i, &hinv_j);
+    let gaussian = k.name() == "gaussian";
+    (0..8).all(|l| {
+        let (ea, eb) = (
+            k.dw_dr_inv_h::<D>(r[l], 1.0 / h_i),
+            k.dw_dr_inv_h::<D>(r[l], hinv_j[l]),
+        );
+        if gaussian {
+            let close = |x: f64, y: f64| (x - y).abs() <= 4.0 * f64::EPSILON * y.abs();
+            close(a[l], ea) && close(b[l], eb)
+        } else {
+            (a[l], b[l]) == k.dw_dr_pair_inv_h::<D>(r[l], 1.0 / h_i, hinv_j[l])
+        }
+    })
+}
+
+#[test]
+fn pair_derivative_batch_matches_single_derivatives() {
+    fn run<K: Kernel<f64> + Default, const D: usize>() {
+        qc().quickcheck(pair_batch_prop::<K, D> as fn(u32, [u32; 8], [u32; 8]) -> bool);
+    }
+    all_kernels_dims!(run);
+    // f32, the Gaussian: the same bound in ε_f32 over a grid of q_i ∈ [0, 3.6].
+    let k = Gaussian;
+    for a in 0..45 {
+        let h_i = 0.7f32;
+        let r: [f32; 8] = std::array::from_fn(|l| 0.01 * (8 * a + l) as f32 * h_i);
+        let hinv_j: [f32; 8] = std::array::from_fn(|l| 1.0 / (h_i * (0.8 + 0.05 * l as f32)));
+        let (x, y) = k.dw_dr_pair_inv_h_batch::<3, 8>(&r, 1.0 / h_i, &hinv_j);
+        for l in 0..8 {
+            let ex = k.dw_dr_inv_h::<3>(r[l], 1.0 / h_i);
+            let ey = k.dw_dr_inv_h::<3>(r[l], hinv_j[l]);
+            assert!(
+                (x[l] - ex).abs() <= 4.0 * f32::EPSILON * ex.abs(),
+                "r {}",
+                r[l]
+            );
+            assert!(
+                (y[l] - ey).abs() <= 4.0 * f32::EPSILON * ey.abs(),
+                "r {}",
+                r[l]
+            );
+        }
+    }
+}
+
 /// `Real::exp_lanes` is within 2 ulp of `exp` over its domain (f64: [−708, 0], f32: [−87, 0]),
 /// on a dense grid and on the Gaussian's range [−9, 0] more densely, exact at 0, and NaN at NaN.
 #[test]
