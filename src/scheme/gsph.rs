@@ -535,7 +535,8 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
                 when: None,
             })?;
         let (dwi, dwj) =
-            (self.kernel).dw_dr_pair_inv_h_batch::<D, LANES>(&batch.r, a.inv_h, &batch.inv_h_j);
+            self.kernel
+                .dw_dr_pair_inv_h_batch::<D, LANES>(&batch.r, a.inv_h, &batch.inv_h_j);
         for k in 0..n {
             let f = star.p[k] * (st.v2_i[k] * dwi[k] + st.v2_j[k] * dwj[k]);
             slots[batch.entry[k]] = (f * batch.inv_r[k], f * star.u[k]);
