@@ -38,7 +38,7 @@ use crate::limiter::{Limiter, Minmod};
 use crate::neighbours::{EntrySlots, Neighbours, Pair, PairOnce, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
-use crate::riemann::{RiemannSolver, StarLanes, State, StateLanes};
+use crate::riemann::{RiemannSolver, StarLanes, StateLanes};
 
 /// Order of the Riemann states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -457,18 +457,21 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         let second = self.order == Order::Second;
         let inv_r = T::one() / r;
         let e = pair.xij * inv_r;
+        // j's fields enter through the image, image(q)·e = q·e_j with e_j = sign ∘ e (the
+        // image's signs are ±1, so both forms round alike).
+        let e_j = im.vector(&e);
         let k = batch.len;
         let zero = T::zero();
         (batch.rho_i_s[k], batch.rho_j_s[k]) = if I::NEEDS_SLOPES || second {
-            (a.grad_rho.dot(&e), im.vector(&b.grad_rho).dot(&e))
+            (a.grad_rho.dot(&e), b.grad_rho.dot(&e_j))
         } else {
             (zero, zero)
         };
         if second {
             batch.p_i_s[k] = a.grad_p.dot(&e);
-            batch.p_j_s[k] = im.vector(&b.grad_p).dot(&e);
+            batch.p_j_s[k] = b.grad_p.dot(&e_j);
             batch.u_i_s[k] = e.dot(&(a.grad_v * e));
-            batch.u_j_s[k] = e.dot(&(im.tensor(&b.grad_v) * e));
+            batch.u_j_s[k] = e_j.dot(&(b.grad_v * e_j));
         }
         batch.rho_j[k] = b.rho;
         batch.p_j[k] = b.p;
@@ -476,7 +479,7 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         batch.vol_j[k] = b.inv_rho;
         batch.h_j[k] = b.h;
         batch.inv_h_j[k] = b.inv_h;
-        batch.u_l[k] = im.vector(&b.v).dot(&e);
+        batch.u_l[k] = b.v.dot(&e_j);
         batch.u_r[k] = a.v.dot(&e);
         batch.r[k] = r;
         batch.inv_r[k] = inv_r;
@@ -545,8 +548,9 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         Ok(())
     }
 
-    /// The batch's volumes ([`DensityInterpolant::volumes`]) and Riemann states, lane by lane
-    /// (empty lanes hold what their inputs give).
+    /// The batch's volumes ([`DensityInterpolant::volumes`]) and Riemann states (empty lanes
+    /// hold what their inputs give). Each stage is one loop over the lanes with selects in
+    /// place of branches, so that each compiles to vector instructions.
     #[inline(always)]
     fn lane_states<T: Real, const D: usize>(
         &self,
@@ -558,7 +562,7 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         I: DensityInterpolant<T>,
         L: Limiter<T>,
     {
-        let second = self.order == Order::Second;
+        let mut s_star = [T::zero(); LANES];
         for k in 0..LANES {
             let (v_i, v_j) = (a.inv_rho, b.vol_j[k]);
             let line = PairLine {
@@ -569,42 +573,39 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
                 r: b.r[k],
             };
             let vols = self.interpolant.volumes(&line, a.h, b.h_j[k]);
-            let (u_l, u_r) = (b.u_l[k], b.u_r[k]);
-            let first = (
-                State {
-                    rho: b.rho_j[k],
-                    p: b.p_j[k],
-                    u: u_l,
-                },
-                State {
-                    rho: a.rho,
-                    p: a.p,
-                    u: u_r,
-                },
+            (out.v2_i[k], out.v2_j[k], s_star[k]) = (vols.v2_i, vols.v2_j, vols.s_star);
+        }
+        out.left = StateLanes {
+            rho: b.rho_j,
+            p: b.p_j,
+            u: b.u_l,
+        };
+        out.right = StateLanes {
+            rho: [a.rho; LANES],
+            p: [a.p; LANES],
+            u: b.u_r,
+        };
+        if self.order == Order::Second {
+            let first = (out.left, out.right);
+            reconstruct(
+                &self.limiter,
+                step,
+                a.c,
+                b,
+                &s_star,
+                &mut out.left,
+                &mut out.right,
             );
-            let (left, right) = if second {
-                let first_only = match step.shock {
-                    Some(f) => u_l - u_r > f * a.c.min(b.c_j[k]),
-                    None => false,
-                };
-                let line = PairSlopes {
-                    c: (a.c, b.c_j[k]),
-                    r: b.r[k],
-                    inv_r: b.inv_r[k],
-                    s_star: vols.s_star,
-                    rho: (b.rho_i_s[k], b.rho_j_s[k]),
-                    p: (b.p_i_s[k], b.p_j_s[k]),
-                    u: (b.u_i_s[k], b.u_j_s[k]),
-                };
-                let rec = reconstruct(&self.limiter, step.dt, step.shock.is_some(), &line, first);
-                if first_only { first } else { rec }
-            } else {
-                first
-            };
-            out.left.set(k, &left);
-            out.right.set(k, &right);
-            out.v2_i[k] = vols.v2_i;
-            out.v2_j[k] = vols.v2_j;
+            if let Some(f) = step.shock {
+                // I02's constraint: first order where the pair converges faster than f c.
+                for k in 0..LANES {
+                    let first_only = first.0.u[k] - first.1.u[k] > f * a.c.min(b.c_j[k]);
+                    if first_only {
+                        out.left.set(k, &first.0.lane(k));
+                        out.right.set(k, &first.1.lane(k));
+                    }
+                }
+            }
         }
     }
 
@@ -626,79 +627,84 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
     }
 }
 
-/// What the reconstruction of one pair reads: the sound speeds (c_i, c_j), r, 1/r, the
-/// interface s* from the pair midpoint towards i, and the slopes along e at i and at j of ρ,
-/// P and the normal velocity (∇q·e, e·(∇v)·e).
-#[derive(Clone, Copy, Debug)]
-struct PairSlopes<T> {
-    c: (T, T),
-    r: T,
-    inv_r: T,
-    s_star: T,
-    rho: (T, T),
-    p: (T, T),
-    u: (T, T),
-}
-
-/// I02's second-order, limited, time-centred Riemann states (left = j, right = i) from the
-/// first-order ones: for q = ρ, P and the normal velocity u,
+/// I02's second-order, limited, time-centred Riemann states (left = j, right = i), lane by
+/// lane, from the first-order ones in `left`, `right`: for q = ρ, P and the normal velocity u,
 /// q_R = q_i + q'_i (s* − Δs/2 + τ_i/2), q_L = q_j + q'_j (s* + Δs/2 − τ_j/2),
-/// τ_k = min(c_k Δt, Δs), Δs = r, with the slopes q'_k limited by `limiter` acting on q'_k Δs
-/// against Δq = q_i − q_j. A traced ρ or P that is not positive falls back to the particle
-/// value. With `zero_opposite_slopes` (the I02 constraints) velocity slopes of opposite sign
-/// are zeroed.
+/// τ_k = min(c_k Δt, Δs), Δs = r, with the slopes along e, q'_k (the batch's ∇q·e, e·(∇v)·e),
+/// limited by `limiter` acting on q'_k Δs against Δq = q_i − q_j. A traced ρ or P that is
+/// not positive falls back to the particle value. With the I02 constraints (`step.shock`)
+/// velocity slopes of opposite sign are zeroed. `c_i` is i's sound speed, `s_star` the
+/// interface from the pair midpoint towards i.
 #[inline(always)]
 fn reconstruct<T: Real, L: Limiter<T>>(
     limiter: &L,
-    dt: T,
-    zero_opposite_slopes: bool,
-    g: &PairSlopes<T>,
-    (first_l, first_r): (State<T>, State<T>),
-) -> (State<T>, State<T>) {
-    let half = T::c(0.5);
-    let (r, inv_r) = (g.r, g.inv_r);
-    let tau_i = (g.c.0 * dt).min(r);
-    let tau_j = (g.c.1 * dt).min(r);
-    let off_r = g.s_star - half * r + half * tau_i;
-    let off_l = g.s_star + half * r - half * tau_j;
-    let lim = |dq: T, (gi, gj): (T, T)| {
-        (
-            limiter.limit(dq, gi * r) * inv_r,
-            limiter.limit(dq, gj * r) * inv_r,
-        )
-    };
-    let (q_l, q_r) = (first_l, first_r);
-    let (si, sj) = lim(q_r.rho - q_l.rho, g.rho);
-    let (rho_r, rho_l) = (
-        traced(q_r.rho, si, off_r, true),
-        traced(q_l.rho, sj, off_l, true),
-    );
-    let (si, sj) = lim(q_r.p - q_l.p, g.p);
-    let (p_r, p_l) = (
-        traced(q_r.p, si, off_r, true),
-        traced(q_l.p, sj, off_l, true),
-    );
-    let (mut si, mut sj) = lim(q_r.u - q_l.u, g.u);
-    if zero_opposite_slopes && si * sj < T::zero() {
-        si = T::zero();
-        sj = T::zero();
+    step: &PairStep<T>,
+    c_i: T,
+    b: &Batch<T>,
+    s_star: &[T; LANES],
+    left: &mut StateLanes<T, LANES>,
+    right: &mut StateLanes<T, LANES>,
+) {
+    let (half, dt) = (T::c(0.5), step.dt);
+    let (mut off_r, mut off_l) = ([T::zero(); LANES], [T::zero(); LANES]);
+    for k in 0..LANES {
+        let r = b.r[k];
+        let tau_i = (c_i * dt).min(r);
+        let tau_j = (b.c_j[k] * dt).min(r);
+        off_r[k] = s_star[k] - half * r + half * tau_i;
+        off_l[k] = s_star[k] + half * r - half * tau_j;
     }
-    let (u_r, u_l) = (
-        traced(q_r.u, si, off_r, false),
-        traced(q_l.u, sj, off_l, false),
-    );
-    (
-        State {
-            rho: rho_l,
-            p: p_l,
-            u: u_l,
-        },
-        State {
-            rho: rho_r,
-            p: p_r,
-            u: u_r,
-        },
-    )
+    let s = limited_slopes(limiter, b, &left.rho, &right.rho, &b.rho_i_s, &b.rho_j_s);
+    trace(&mut left.rho, &mut right.rho, s, (&off_l, &off_r), true);
+    let s = limited_slopes(limiter, b, &left.p, &right.p, &b.p_i_s, &b.p_j_s);
+    trace(&mut left.p, &mut right.p, s, (&off_l, &off_r), true);
+    let (mut si, mut sj) = limited_slopes(limiter, b, &left.u, &right.u, &b.u_i_s, &b.u_j_s);
+    if step.shock.is_some() {
+        for k in 0..LANES {
+            let opposite = si[k] * sj[k] < T::zero();
+            if opposite {
+                si[k] = T::zero();
+                sj[k] = T::zero();
+            }
+        }
+    }
+    trace(&mut left.u, &mut right.u, (si, sj), (&off_l, &off_r), false);
+}
+
+/// The limited slopes of q at i and at j along e, lane by lane (see [`reconstruct`]), from
+/// the first-order values `q_l` (j), `q_r` (i) and the slopes `g_i`, `g_j`.
+#[inline(always)]
+fn limited_slopes<T: Real, L: Limiter<T>>(
+    limiter: &L,
+    b: &Batch<T>,
+    q_l: &[T; LANES],
+    q_r: &[T; LANES],
+    g_i: &[T; LANES],
+    g_j: &[T; LANES],
+) -> ([T; LANES], [T; LANES]) {
+    let (mut si, mut sj) = ([T::zero(); LANES], [T::zero(); LANES]);
+    for k in 0..LANES {
+        let (dq, r, inv_r) = (q_r[k] - q_l[k], b.r[k], b.inv_r[k]);
+        si[k] = limiter.limit(dq, g_i[k] * r) * inv_r;
+        sj[k] = limiter.limit(dq, g_j[k] * r) * inv_r;
+    }
+    (si, sj)
+}
+
+/// The traced values q_R = q_i + s_i off_R and q_L = q_j + s_j off_L in place, lane by lane
+/// ([`traced`]).
+#[inline(always)]
+fn trace<T: Real>(
+    q_l: &mut [T; LANES],
+    q_r: &mut [T; LANES],
+    (s_i, s_j): ([T; LANES], [T; LANES]),
+    (off_l, off_r): (&[T; LANES], &[T; LANES]),
+    positive: bool,
+) {
+    for k in 0..LANES {
+        q_r[k] = traced(q_r[k], s_i[k], off_r[k], positive);
+        q_l[k] = traced(q_l[k], s_j[k], off_l[k], positive);
+    }
 }
 
 #[cfg(test)]
