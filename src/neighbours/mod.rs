@@ -157,7 +157,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         F: Fn(usize, EntrySlots<'_, V>) -> Result<(), E> + Sync + Send,
     {
         const CHUNK: usize = 256;
-        buf.clear();
+        // Each part is reset in its own task, just before its particles' slots are written
+        // (in cache, and in parallel).
         buf.resize(self.entries.len(), fill);
         let n = self.len();
         let offsets = &self.offsets;
@@ -172,6 +173,7 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
             start = end;
         }
         parts.into_par_iter().try_for_each(|(start, part)| {
+            part.fill(fill);
             let end = (start + CHUNK).min(n);
             let base = offsets[start];
             for i in start..end {

@@ -329,7 +329,8 @@ where
             self.finish(&step, i, a, &mut batch, &mut slots)
         })?;
         // Pass 2: sum every entry, owned or read from the reverse entry (P* B is symmetric,
-        // u* changes sign with e).
+        // u* changes sign with e). It reads only positions and masses of the neighbours, from
+        // the particle arrays rather than the records.
         let pairs = &*pairs;
         out.a
             .par_iter_mut()
@@ -338,18 +339,18 @@ where
             .for_each(|(i, (ai, dui))| {
                 let mut acc = SVector::<T, D>::zeros();
                 let mut work = T::zero();
-                for pair in nb.pairs(i, pk) {
+                for pair in nb.pairs(i, &pt.x) {
                     let ((f_r, fu), mirrored) = once.result(i, &pair, pairs);
                     let fu = if mirrored { -fu } else { fu };
                     if f_r == T::zero() {
                         continue;
                     }
-                    let m_j = pk[pair.j].m;
+                    let m_j = pt.m[pair.j];
                     acc -= pair.xij * (m_j * f_r);
                     work -= m_j * fu;
                 }
                 *ai = acc;
-                let v_half = pk[i].v + acc * (half * dt);
+                let v_half = pt.v[i] + acc * (half * dt);
                 *dui = work - acc.dot(&v_half);
             });
         Ok(())
