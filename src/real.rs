@@ -83,6 +83,25 @@ macro_rules! with_batch_lanes {
 }
 pub(crate) use with_batch_lanes;
 
+/// `$avx2` where the CPU has AVX2 (on x86-64, detected at run time), else `$portable`: the
+/// choice between a lane loop's copy compiled with `#[target_feature(enable = "avx2")]` and
+/// its portable copy. `$avx2` is compiled on x86-64 only, so it may name functions that exist
+/// there only.
+macro_rules! avx2_or_portable {
+    ($avx2:expr, $portable:expr $(,)?) => {{
+        #[cfg(target_arch = "x86_64")]
+        let chosen = if std::is_x86_feature_detected!("avx2") {
+            $avx2
+        } else {
+            $portable
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let chosen = $portable;
+        chosen
+    }};
+}
+pub(crate) use avx2_or_portable;
+
 /// `f` lane by lane, as a loop inlined into the caller (`<[T; N]>::map` is not always inlined,
 /// which leaves a call per batch).
 #[inline(always)]

@@ -115,12 +115,11 @@ impl<T: Real> Kernel<T> for Gaussian {
         hinv_j: &[T; N],
     ) -> ([T; N], [T; N]) {
         const { assert!(D >= 1 && D <= 3, "kernels are defined for D = 1, 2, 3") };
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
+        crate::real::avx2_or_portable!(
             // SAFETY: the CPU has AVX2, the only feature `pair_batch_avx2` enables.
-            return unsafe { pair_batch_avx2::<T, D, N>(r, hinv_i, hinv_j) };
-        }
-        pair_batch::<T, D, N>(r, hinv_i, hinv_j)
+            unsafe { pair_batch_avx2::<T, D, N>(r, hinv_i, hinv_j) },
+            pair_batch::<T, D, N>(r, hinv_i, hinv_j),
+        )
     }
     /// `(f, f')` lane by lane with `exp` from [`Real::exp_lanes`] (within 2 ulp).
     #[inline(always)]

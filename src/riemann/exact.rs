@@ -678,19 +678,11 @@ impl<T: Real> RiemannSolver<T> for Exact {
     ) -> Result<(), (usize, RiemannFailure)> {
         let g = Gas::new(gamma, self.tol);
         let mut answered = [false; N];
-        #[cfg(target_arch = "x86_64")]
-        let avx2 = std::is_x86_feature_detected!("avx2");
-        #[cfg(not(target_arch = "x86_64"))]
-        let avx2 = false;
-        if avx2 {
+        crate::real::avx2_or_portable!(
             // SAFETY: the CPU has AVX2, the only feature `direct_lanes_avx2` enables.
-            #[cfg(target_arch = "x86_64")]
-            unsafe {
-                direct_lanes_avx2(left, right, &g, out, &mut answered)
-            };
-        } else {
-            direct_lanes(left, right, &g, out, &mut answered);
-        }
+            unsafe { direct_lanes_avx2(left, right, &g, out, &mut answered) },
+            direct_lanes(left, right, &g, out, &mut answered),
+        );
         // The other lanes by the scalar path, with the batch's constants of γ.
         super::solve_unanswered(left, right, &answered, out, |l, r| {
             check_input_fast(l, r, gamma)?;

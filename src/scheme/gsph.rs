@@ -516,15 +516,11 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
             return Ok(());
         }
         let mut st = LaneStates::default();
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
+        crate::real::avx2_or_portable!(
             // SAFETY: the CPU has AVX2, the only feature `lane_states_avx2` enables.
-            unsafe { self.lane_states_avx2(step, a, batch, &mut st) };
-        } else {
-            self.lane_states(step, a, batch, &mut st);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.lane_states(step, a, batch, &mut st);
+            unsafe { self.lane_states_avx2(step, a, batch, &mut st) },
+            self.lane_states(step, a, batch, &mut st),
+        );
         for k in n..LANES {
             st.left.set(k, &st.left.lane(0));
             st.right.set(k, &st.right.lane(0));
@@ -564,7 +560,7 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
         L: Limiter<T>,
     {
         let mut s_star = [T::zero(); LANES];
-        for k in 0..LANES {
+        for (k, s_k) in s_star.iter_mut().enumerate() {
             let (v_i, v_j) = (a.inv_rho, b.vol_j[k]);
             let line = PairLine {
                 v_i,
@@ -574,7 +570,7 @@ impl<K, I, S, L> Gsph<K, I, S, L> {
                 r: b.r[k],
             };
             let vols = self.interpolant.volumes(&line, a.h, b.h_j[k]);
-            (out.v2_i[k], out.v2_j[k], s_star[k]) = (vols.v2_i, vols.v2_j, vols.s_star);
+            (out.v2_i[k], out.v2_j[k], *s_k) = (vols.v2_i, vols.v2_j, vols.s_star);
         }
         out.left = StateLanes {
             rho: b.rho_j,
