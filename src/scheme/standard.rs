@@ -26,7 +26,7 @@ use super::{Ctx, Derivatives, ForceScheme, courant_step};
 use crate::density::{HMode, compute_density_dh};
 use crate::error::{Error, Result, positive};
 use crate::kernel::Kernel;
-use crate::neighbours::{Neighbours, Positioned};
+use crate::neighbours::{Neighbours, Pair, Positioned};
 use crate::particles::Particles;
 use crate::real::Real;
 
@@ -255,11 +255,7 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         ws: &mut Self::Workspace,
         out: &mut Derivatives<T, D>,
     ) -> Result<()> {
-        let alpha = T::c(self.viscosity.alpha);
-        let beta = T::c(self.viscosity.beta);
-        let half = T::c(0.5);
         let balsara = self.viscosity.balsara;
-        let kernel = &self.kernel;
         if ws.inv_omega.len() != particles.len() || (balsara && ws.balsara.len() != particles.len())
         {
             return Err(Error::InvalidParameter {
@@ -281,49 +277,277 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
             balsara: if balsara { ws.balsara[k] } else { T::one() },
         }));
         let pk = &ws.packed;
-        let grad_h = self.grad_h;
         out.a
             .par_iter_mut()
             .zip(out.du.par_iter_mut())
             .enumerate()
             .for_each(|(i, (ai, dui))| {
                 let a = &pk[i];
-                let pi = a.p_term;
-                let mut acc = SVector::<T, D>::zeros();
-                let mut de = T::zero();
+                let mut sums = (SVector::<T, D>::zeros(), T::zero());
+                let mut batch = SphBatch::default();
                 for pair in nb.pairs(i, pk).apart() {
-                    let (im, xij, r) = (pair.image, pair.xij, pair.r);
-                    let b = &pk[pair.j];
-                    let (dwi, dwj) = (
-                        kernel.dw_dr_inv_h::<D>(r, a.inv_h),
-                        kernel.dw_dr_inv_h::<D>(r, b.inv_h),
-                    );
-                    if dwi == T::zero() && dwj == T::zero() {
-                        continue;
+                    if batch.push(a, &pk[pair.j], &pair) {
+                        self.add_batch(a, &mut batch, &mut sums);
                     }
-                    let dwbar = half * (dwi + dwj);
-                    let (dpi, dpj) = if grad_h { (dwi, dwj) } else { (dwbar, dwbar) };
-                    let vij = a.v - im.vector(&b.v);
-                    let inv_r = T::one() / r;
-                    let w = vij.dot(&xij) * inv_r;
-                    // Monaghan (1997) viscosity for approaching pairs, as a select (the sign
-                    // of w is data: a branch on it is mispredicted).
-                    let a_ij = if balsara {
-                        alpha * half * (a.balsara + b.balsara)
-                    } else {
-                        alpha
-                    };
-                    let w_neg = w.min(T::zero());
-                    let vsig = a.c + b.c - beta * w_neg;
-                    let visc = -half * a_ij * vsig * w_neg / (half * (a.rho + b.rho));
-                    // Radial force per unit (m_j x_ij / r): ∇_i W = (dW/dr) x_ij / r.
-                    let f = b.m * (pi * dpi + b.p_term * dpj + visc * dwbar);
-                    acc -= xij * (f * inv_r);
-                    de += b.m * (pi * dpi + half * visc * dwbar) * w;
                 }
-                *ai = acc;
-                *dui = de;
+                self.add_batch(a, &mut batch, &mut sums);
+                (*ai, *dui) = sums;
             });
         Ok(())
+    }
+}
+
+/// Lanes of the batched pair evaluations of the force loop.
+const LANES: usize = 8;
+
+/// Entries of one particle i, one lane each (structure of arrays): x_ij, r, v_ij·x_ij and
+/// what the pair term reads of the neighbour ([`SphPacked`]). Lanes past `len` hold what an
+/// earlier batch (or the default, r = 1) left; their terms are computed and not added.
+#[derive(Clone, Copy, Debug)]
+struct SphBatch<T: Real, const D: usize> {
+    len: usize,
+    xij: [[T; LANES]; D],
+    r: [T; LANES],
+    /// v_ij·x_ij.
+    vx: [T; LANES],
+    m: [T; LANES],
+    inv_h: [T; LANES],
+    rho: [T; LANES],
+    c: [T; LANES],
+    p_term: [T; LANES],
+    balsara: [T; LANES],
+}
+
+impl<T: Real, const D: usize> Default for SphBatch<T, D> {
+    fn default() -> Self {
+        let z = [T::zero(); LANES];
+        Self {
+            len: 0,
+            xij: [z; D],
+            r: [T::one(); LANES],
+            vx: z,
+            m: z,
+            inv_h: z,
+            rho: z,
+            c: z,
+            p_term: z,
+            balsara: z,
+        }
+    }
+}
+
+impl<T: Real, const D: usize> SphBatch<T, D> {
+    /// Adds particle i's entry `pair` (`a` is i's record, `b` the neighbour's); true when the
+    /// batch is full.
+    #[inline(always)]
+    fn push(&mut self, a: &SphPacked<T, D>, b: &SphPacked<T, D>, pair: &Pair<'_, T, D>) -> bool {
+        let k = self.len;
+        let vij = a.v - pair.image.vector(&b.v);
+        for (lane, x) in self.xij.iter_mut().zip(pair.xij.iter()) {
+            lane[k] = *x;
+        }
+        self.r[k] = pair.r;
+        self.vx[k] = vij.dot(&pair.xij);
+        self.m[k] = b.m;
+        self.inv_h[k] = b.inv_h;
+        self.rho[k] = b.rho;
+        self.c[k] = b.c;
+        self.p_term[k] = b.p_term;
+        self.balsara[k] = b.balsara;
+        self.len += 1;
+        self.len == LANES
+    }
+}
+
+/// A batch's terms: the radial force f/r of dv_i/dt = −Σ (f/r) x_ij, the term of du_i/dt, and
+/// whether the entry has a term (one of its kernels non-zero).
+#[derive(Clone, Copy, Debug)]
+struct SphTerms<T: Real> {
+    f_r: [T; LANES],
+    du: [T; LANES],
+    some: [bool; LANES],
+}
+
+impl<T: Real> Default for SphTerms<T> {
+    fn default() -> Self {
+        Self {
+            f_r: [T::zero(); LANES],
+            du: [T::zero(); LANES],
+            some: [false; LANES],
+        }
+    }
+}
+
+impl<K> StandardSph<K> {
+    /// Adds the batch's terms to particle i's sums (dv/dt, du/dt) in list order, then empties
+    /// the batch.
+    #[inline(always)]
+    fn add_batch<T: Real, const D: usize>(
+        &self,
+        a: &SphPacked<T, D>,
+        batch: &mut SphBatch<T, D>,
+        sums: &mut (SVector<T, D>, T),
+    ) where
+        K: Kernel<T>,
+    {
+        if batch.len == 0 {
+            return;
+        }
+        let mut t = SphTerms::default();
+        crate::real::avx2_or_portable!(
+            // SAFETY: the CPU has AVX2, the only feature `terms_avx2` enables.
+            unsafe { self.terms_avx2(a, batch, &mut t) },
+            self.terms(a, batch, &mut t),
+        );
+        for k in 0..batch.len {
+            if t.some[k] {
+                for (acc, x) in sums.0.iter_mut().zip(batch.xij.iter()) {
+                    *acc -= x[k] * t.f_r[k];
+                }
+                sums.1 += t.du[k];
+            }
+        }
+        batch.len = 0;
+    }
+
+    /// The pair terms of the module's equations, lane by lane: with W'_i = ∂W/∂r(r, h_i),
+    /// W̄' = ½(W'_i + W'_j), w = v_ij·x_ij / r and Π_ij of Monaghan (1997),
+    /// f/r = m_j (P_i/(Ω_i ρ_i²) W'_i + P_j/(Ω_j ρ_j²) W'_j + Π_ij W̄') / r and the energy
+    /// term m_j (P_i/(Ω_i ρ_i²) W'_i + ½ Π_ij W̄') w (W̄' in both pressure terms without
+    /// grad-h). Each stage is one loop over the lanes with selects only, so that it compiles
+    /// to vector instructions.
+    #[inline(always)]
+    fn terms<T: Real, const D: usize>(
+        &self,
+        a: &SphPacked<T, D>,
+        b: &SphBatch<T, D>,
+        out: &mut SphTerms<T>,
+    ) where
+        K: Kernel<T>,
+    {
+        let (alpha, beta, half) = (
+            T::c(self.viscosity.alpha),
+            T::c(self.viscosity.beta),
+            T::c(0.5),
+        );
+        // A loop, not a closure over the lanes: closures are not inlined into the AVX2 copy.
+        let (mut dwi, mut dwj) = ([T::zero(); LANES], [T::zero(); LANES]);
+        for (k, (di, dj)) in dwi.iter_mut().zip(dwj.iter_mut()).enumerate() {
+            *di = self.kernel.dw_dr_inv_h::<D>(b.r[k], a.inv_h);
+            *dj = self.kernel.dw_dr_inv_h::<D>(b.r[k], b.inv_h[k]);
+        }
+        for (k, some) in out.some.iter_mut().enumerate() {
+            let (dwi, dwj) = (dwi[k], dwj[k]);
+            *some = dwi != T::zero() || dwj != T::zero();
+            let dwbar = half * (dwi + dwj);
+            let (dpi, dpj) = if self.grad_h {
+                (dwi, dwj)
+            } else {
+                (dwbar, dwbar)
+            };
+            let inv_r = T::one() / b.r[k];
+            let w = b.vx[k] * inv_r;
+            let a_ij = if self.viscosity.balsara {
+                alpha * half * (a.balsara + b.balsara[k])
+            } else {
+                alpha
+            };
+            // Viscosity for approaching pairs only, as a select: w_neg = min(w, 0).
+            let w_neg = w.min(T::zero());
+            let vsig = a.c + b.c[k] - beta * w_neg;
+            let visc = -half * a_ij * vsig * w_neg / (half * (a.rho + b.rho[k]));
+            let f = b.m[k] * (a.p_term * dpi + b.p_term[k] * dpj + visc * dwbar);
+            out.f_r[k] = f * inv_r;
+            out.du[k] = b.m[k] * (a.p_term * dpi + half * visc * dwbar) * w;
+        }
+    }
+
+    /// [`StandardSph::terms`] compiled for AVX2, chosen at run time: the same operations in the
+    /// same order (Rust contracts no multiply and add into an FMA), so the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn terms_avx2<T: Real, const D: usize>(
+        &self,
+        a: &SphPacked<T, D>,
+        b: &SphBatch<T, D>,
+        out: &mut SphTerms<T>,
+    ) where
+        K: Kernel<T>,
+    {
+        self.terms(a, b, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::{CubicSpline, Gaussian, WendlandC4};
+
+    /// Pseudo-random batches (separations across and beyond the supports, approaching and
+    /// receding pairs, values over orders of magnitude): the AVX2 copy of
+    /// [`StandardSph::terms`] gives the portable one's terms bit for bit, for three kernels,
+    /// with and without grad-h terms and the Balsara switch, in f64 and f32.
+    #[test]
+    fn avx2_terms_are_the_portable_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            fn check<T: Real, K: Kernel<T>>(s: &StandardSph<K>) {
+                let mut unit = crate::real::uniform_draws(0x2545_f491_4f6c_dd1d_u64);
+                let mut draw = |spread: f64| T::c(10f64.powf(spread * (2.0 * unit() - 1.0)));
+                for batch in 0..500 {
+                    let spread = [1e-3, 0.3, 2.0][batch % 3];
+                    let a = SphPacked::<T, 2> {
+                        x: SVector::zeros(),
+                        v: SVector::zeros(),
+                        m: draw(spread),
+                        inv_h: draw(spread),
+                        rho: draw(spread),
+                        c: draw(spread),
+                        p_term: draw(spread),
+                        balsara: draw(spread),
+                    };
+                    let mut b = SphBatch::<T, 2>::default();
+                    for k in 0..LANES {
+                        // r/h_i from 0 to beyond the largest support (3 for the Gaussian).
+                        b.r[k] = T::c(3.5 * (k as f64 + 0.5) / LANES as f64) / a.inv_h;
+                        b.vx[k] = draw(spread) - draw(spread);
+                        for lane in [
+                            &mut b.m,
+                            &mut b.inv_h,
+                            &mut b.rho,
+                            &mut b.c,
+                            &mut b.p_term,
+                            &mut b.balsara,
+                        ] {
+                            lane[k] = draw(spread);
+                        }
+                    }
+                    let (mut x, mut y) = (SphTerms::default(), SphTerms::default());
+                    s.terms(&a, &b, &mut x);
+                    // SAFETY: the CPU has AVX2, checked above.
+                    unsafe { s.terms_avx2(&a, &b, &mut y) };
+                    let bits =
+                        |t: &SphTerms<T>| [t.f_r, t.du].map(|l| l.map(|v| v.to_f64().to_bits()));
+                    assert_eq!(bits(&x), bits(&y), "batch {batch}");
+                    assert_eq!(x.some, y.some, "batch {batch}");
+                }
+            }
+            fn all<T: Real, K: Kernel<T>>(kernel: K) {
+                for grad_h in [true, false] {
+                    for balsara in [false, true] {
+                        let mut s = StandardSph::new(kernel, 1.2);
+                        s.grad_h = grad_h;
+                        s.viscosity.balsara = balsara;
+                        check::<T, K>(&s);
+                    }
+                }
+            }
+            all::<f64, _>(CubicSpline);
+            all::<f64, _>(WendlandC4);
+            all::<f64, _>(Gaussian);
+            all::<f32, _>(CubicSpline);
+            all::<f32, _>(WendlandC4);
+            all::<f32, _>(Gaussian);
+        }
     }
 }
