@@ -132,36 +132,44 @@ pub fn compute_density_dh<T: Real, const D: usize, K: Kernel<T>>(
                     margin,
                     Reach::Gather,
                 )?;
-                let (x, m) = (&particles.x, &particles.m);
-                let nbr = &*nb;
+                let Particles { x, m, h, rho, .. } = &mut *particles;
+                let (x, m, nbr) = (&*x, &*m, &*nb);
                 // A tolerance below the precision cannot be met: floor it at 64 ε of the type.
                 let tol = tol.max(64.0 * T::eps().to_f64());
-                let results: Vec<Result<(T, T, T, bool)>> = particles
-                    .h
-                    .par_iter()
+                // Whether any h was clamped, and the failure of the lowest index (as a serial
+                // loop would report it, whatever the number of threads).
+                let (grow, failed) = h
+                    .par_iter_mut()
+                    .zip(rho.par_iter_mut())
+                    .zip(drho_dh.par_iter_mut())
                     .enumerate()
-                    .map(|(i, &h0)| {
-                        solve_h(
+                    .map(|(i, ((h, rho), dh))| {
+                        let solved = solve_h(
                             kernel,
                             nbr,
                             x,
                             m,
                             i,
-                            h0,
-                            h0 * margin,
+                            *h,
+                            *h * margin,
                             T::c(eta),
                             T::c(tol),
                             max_iter,
-                        )
+                        );
+                        match solved {
+                            Ok((hn, rn, dn, clamped)) => {
+                                (*h, *rho, *dh) = (hn, rn, dn);
+                                (clamped, None)
+                            }
+                            Err(e) => (false, Some((i, e))),
+                        }
                     })
-                    .collect();
-                let mut grow = false;
-                for (i, r) in results.into_iter().enumerate() {
-                    let (h, rho, dh, clamped) = r?;
-                    particles.h[i] = h;
-                    particles.rho[i] = rho;
-                    drho_dh[i] = dh;
-                    grow |= clamped;
+                    .reduce(
+                        || (false, None),
+                        |a, b| (a.0 | b.0, first_failure(a.1, b.1)),
+                    );
+                if let Some((_, e)) = failed {
+                    return Err(e);
                 }
                 if !grow {
                     break;
@@ -196,29 +204,47 @@ pub fn update_thermo<T: Real, const D: usize>(
     eos: &IdealGas<T>,
     particles: &mut Particles<T, D>,
 ) -> Result<()> {
-    for i in 0..particles.len() {
-        let rho = particles.rho[i];
-        if !(rho > T::zero()) || !rho.to_f64().is_finite() {
-            return Err(Error::Unphysical {
-                index: i,
-                quantity: Quantity::Density,
-                value: rho.to_f64(),
-                when: None,
-            });
-        }
-        let p = eos.pressure(rho, particles.u[i]);
-        if !(p > T::zero()) || !p.to_f64().is_finite() {
-            return Err(Error::Unphysical {
-                index: i,
-                quantity: Quantity::Pressure,
-                value: p.to_f64(),
-                when: None,
-            });
-        }
-        particles.p[i] = p;
-        particles.c[i] = eos.sound_speed(rho, p);
+    let Particles { rho, u, p, c, .. } = particles;
+    let failed = p
+        .par_iter_mut()
+        .zip(c.par_iter_mut())
+        .zip(rho.par_iter().zip(u.par_iter()))
+        .enumerate()
+        .map(|(i, ((p, c), (&rho, &u)))| {
+            let bad = |quantity, value: T| {
+                Some((
+                    i,
+                    Error::Unphysical {
+                        index: i,
+                        quantity,
+                        value: value.to_f64(),
+                        when: None,
+                    },
+                ))
+            };
+            if !(rho > T::zero()) || !rho.to_f64().is_finite() {
+                return bad(Quantity::Density, rho);
+            }
+            let pressure = eos.pressure(rho, u);
+            if !(pressure > T::zero()) || !pressure.to_f64().is_finite() {
+                return bad(Quantity::Pressure, pressure);
+            }
+            (*p, *c) = (pressure, eos.sound_speed(rho, pressure));
+            None
+        })
+        .reduce(|| None, first_failure);
+    match failed {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// Of two failures of a parallel pass over the particles, the one of the lower index.
+fn first_failure(a: Option<(usize, Error)>, b: Option<(usize, Error)>) -> Option<(usize, Error)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+        (a, b) => a.or(b),
+    }
 }
 
 /// ρ_i(h) and ∂ρ_i/∂h over the gather list (self term included): one shape-function call per
@@ -356,4 +382,48 @@ fn solve_h<T: Real, const D: usize, K: Kernel<T>>(
         h: h.to_f64(),
         when: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::ParticleInit;
+
+    /// Of several particles with a bad state (non-positive pressures at 9 000, 1 234 and
+    /// 5 000, a NaN density at 7 000), the parallel pass names the lowest index, 1 234, as a
+    /// serial loop would, on one, two and four threads; the good particles get P and c.
+    #[test]
+    fn update_thermo_names_the_lowest_failing_particle() {
+        let n = 10_000;
+        let mut p = Particles::new(ParticleInit {
+            x: vec![SVector::<f64, 1>::zeros(); n],
+            v: vec![SVector::zeros(); n],
+            m: vec![1.0; n],
+            u: vec![1.0; n],
+            h: vec![1.0; n],
+        })
+        .unwrap();
+        p.rho.fill(2.0);
+        for i in [9_000, 1_234, 5_000] {
+            p.u[i] = -1.0;
+        }
+        p.rho[7_000] = f64::NAN;
+        let eos = IdealGas::new(1.4).unwrap();
+        for threads in [1, 2, 4] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            match pool.install(|| update_thermo(&eos, &mut p)) {
+                Err(Error::Unphysical {
+                    index, quantity, ..
+                }) => assert_eq!((index, quantity), (1_234, Quantity::Pressure), "{threads}"),
+                other => panic!("{threads} threads: {other:?}"),
+            }
+            // Written where the state is good (they start at zero).
+            let good = eos.pressure(2.0, 1.0);
+            assert_eq!((p.p[0], p.p[n - 1]), (good, good));
+            assert_eq!(p.c[n - 1], eos.sound_speed(2.0, good));
+        }
+    }
 }

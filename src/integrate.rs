@@ -529,16 +529,35 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
         let (mut dt, mut limiter) =
             self.scheme
                 .time_step(&ctx, &self.particles, &self.nb_force, &self.workspace);
-        let cf = T::c(self.config.force_factor);
-        for (i, a) in self.derivatives.a.iter().enumerate() {
-            let an = a.norm();
-            if an > T::zero() {
-                let d = cf * (self.particles.h[i] / an).sqrt();
-                if d < dt {
-                    dt = d;
-                    limiter = i;
-                }
-            }
+        let (cf, h) = (T::c(self.config.force_factor), &self.particles.h);
+        // The force criterion's smallest step and the lowest index that attains it.
+        let (d, i) = self
+            .derivatives
+            .a
+            .par_iter()
+            .enumerate()
+            .map(|(i, a)| {
+                let (an, none) = (a.norm(), T::c(f64::INFINITY));
+                let d = if an > T::zero() {
+                    cf * (h[i] / an).sqrt()
+                } else {
+                    none
+                };
+                // A NaN step never limits, as in a loop of `if d < dt`.
+                if d < none { (d, i) } else { (none, usize::MAX) }
+            })
+            .reduce(
+                || (T::c(f64::INFINITY), usize::MAX),
+                |a, b| {
+                    if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+                        b
+                    } else {
+                        a
+                    }
+                },
+            );
+        if d < dt {
+            (dt, limiter) = (d, i);
         }
         (dt.min(T::c(self.config.dt_max)), limiter)
     }
@@ -553,7 +572,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             self.sort_by_cell();
         }
         let saved = self.saved.get_or_insert_with(|| self.particles.clone());
-        saved.clone_from(&self.particles);
+        copy_state(saved, &self.particles);
         let result = match self.scheme.integrator() {
             Integrator::I02 => self.try_step(t_end),
             Integrator::Kdk => self.try_step_kdk(t_end),
@@ -572,7 +591,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             }
             Err(e) => {
                 if let Some(s) = &self.saved {
-                    self.particles.clone_from(s);
+                    copy_state(&mut self.particles, s);
                 }
                 self.evaluated = false;
                 Err(e.at(step, time))
@@ -793,6 +812,42 @@ fn admit<T: Real, const D: usize>(
         particles.v[i] = v;
     }
     Ok(())
+}
+
+/// Copies the state `from` into `to`, reusing `to`'s arrays, each copied in parallel chunks.
+fn copy_state<T: Real, const D: usize>(to: &mut Particles<T, D>, from: &Particles<T, D>) {
+    fn copy<V: Copy + Send + Sync>(to: &mut Vec<V>, from: &[V]) {
+        if to.len() != from.len() {
+            to.clear();
+            to.extend_from_slice(from);
+            return;
+        }
+        const CHUNK: usize = 1 << 12;
+        to.par_chunks_mut(CHUNK)
+            .zip(from.par_chunks(CHUNK))
+            .for_each(|(t, f)| t.copy_from_slice(f));
+    }
+    // Destructured, so that a new field cannot be left out.
+    let Particles {
+        x,
+        v,
+        m,
+        u,
+        h,
+        rho,
+        p,
+        c,
+        tag,
+    } = from;
+    copy(&mut to.x, x);
+    copy(&mut to.v, v);
+    copy(&mut to.m, m);
+    copy(&mut to.u, u);
+    copy(&mut to.h, h);
+    copy(&mut to.rho, rho);
+    copy(&mut to.p, p);
+    copy(&mut to.c, c);
+    copy(&mut to.tag, tag);
 }
 
 fn finite<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {

@@ -55,7 +55,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
 
         // 1. Real points and their images.
         self.points.clear();
-        self.points.extend((0..n).map(|i| (pack(i, 0), x[i], h[i])));
+        self.points
+            .par_extend((0..n).into_par_iter().map(|i| (pack(i, 0), x[i], h[i])));
         for i in 0..n {
             let mut opts = [[(0usize, T::one(), T::zero()); 3]; D];
             let mut nopt = [1usize; D];
@@ -118,9 +119,9 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         let ncells: usize = self.dims.iter().product();
         self.cell_of.clear();
         let (origin, inv, dims) = (self.origin, self.inv_cell, self.dims);
-        self.cell_of.extend(
+        self.cell_of.par_extend(
             self.points
-                .iter()
+                .par_iter()
                 .map(|(_, p, _)| cell_index(p, &origin, inv, &dims) as u32),
         );
         self.cell_start.clear();
@@ -198,16 +199,30 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
                 self.offsets.push(acc);
             }
         }
-        self.entries.clear();
-        for buf in &self.chunks[..nchunks] {
-            self.entries.extend_from_slice(buf);
-        }
-        self.entry_slot.clear();
+        concat_parallel(&mut self.entries, &self.chunks[..nchunks], acc);
         if symmetric {
-            for slots in &self.chunk_slots[..nchunks] {
-                self.entry_slot.extend_from_slice(slots);
-            }
+            concat_parallel(&mut self.entry_slot, &self.chunk_slots[..nchunks], acc);
+        } else {
+            self.entry_slot.clear();
         }
         Ok(())
     }
+}
+
+/// `parts` concatenated into `flat`, whose length becomes `total` (the sum of the parts'
+/// lengths): each part is copied to its range by its own task, and only a growth of `flat` is
+/// filled beforehand.
+fn concat_parallel(flat: &mut Vec<u32>, parts: &[Vec<u32>], total: usize) {
+    flat.resize(total, 0);
+    let mut ranges = Vec::with_capacity(parts.len());
+    let mut rest = flat.as_mut_slice();
+    for part in parts {
+        let (range, tail) = std::mem::take(&mut rest).split_at_mut(part.len());
+        ranges.push(range);
+        rest = tail;
+    }
+    ranges
+        .into_par_iter()
+        .zip(parts.par_iter())
+        .for_each(|(range, part)| range.copy_from_slice(part));
 }

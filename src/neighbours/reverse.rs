@@ -70,8 +70,8 @@ impl<T: Real, const D: usize> Neighbours<T, D> {
         self.reverse_generation = self.generation;
         let total = self.entries.len();
         let rev = &mut self.reverse.0;
-        rev.clear();
         rev.resize_with(total, || AtomicU32::new(NO_REVERSE));
+        rev.par_iter_mut().for_each(|r| *r.get_mut() = NO_REVERSE);
         // Positions are stored as u32: beyond that every entry keeps NO_REVERSE (and is solved
         // by its own particle).
         if self.entry_slot.len() != total || self.sorted.is_empty() || total >= NO_REVERSE as usize

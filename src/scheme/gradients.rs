@@ -63,13 +63,14 @@ impl<T: Real, const D: usize> Gradients<T, D> {
         self.v.resize(n, SMatrix::zeros());
         let pt = particles;
         self.packed.clear();
-        self.packed.extend((0..n).map(|k| Neighbour {
-            x: pt.x[k],
-            v: pt.v[k],
-            m: pt.m[k],
-            vol: pt.m[k] / pt.rho[k],
-            p: pt.p[k],
-        }));
+        self.packed
+            .par_extend((0..n).into_par_iter().map(|k| Neighbour {
+                x: pt.x[k],
+                v: pt.v[k],
+                m: pt.m[k],
+                vol: pt.m[k] / pt.rho[k],
+                p: pt.p[k],
+            }));
         let (pk, h) = (&self.packed, &pt.h);
         self.rho
             .par_iter_mut()

@@ -287,7 +287,7 @@ where
         }
         let pt = particles;
         packed.clear();
-        packed.extend((0..pt.len()).map(|k| {
+        packed.par_extend((0..pt.len()).into_par_iter().map(|k| {
             let (grad_rho, grad_p, grad_v) = if with_gradients {
                 (g.rho[k], g.p[k], g.v[k])
             } else {

@@ -191,15 +191,16 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         )?;
         let dim = T::c(D as f64);
         let adaptive = matches!(self.h_mode, HMode::Adaptive { .. });
-        for (i, w) in ws.inv_omega.iter_mut().enumerate() {
+        let (h, rho) = (&particles.h, &particles.rho);
+        ws.inv_omega.par_iter_mut().enumerate().for_each(|(i, w)| {
             *w = if self.grad_h && adaptive {
-                let omega = T::one() + particles.h[i] / (dim * particles.rho[i]) * *w;
+                let omega = T::one() + h[i] / (dim * rho[i]) * *w;
                 // Ω is near 1; guard against degenerate neighbourhoods.
                 T::one() / omega.max(T::c(0.1))
             } else {
                 T::one()
             };
-        }
+        });
         Ok(())
     }
 
@@ -266,16 +267,17 @@ impl<T: Real, const D: usize, K: Kernel<T>> ForceScheme<T, D> for StandardSph<K>
         }
         let pt = particles;
         ws.packed.clear();
-        ws.packed.extend((0..pt.len()).map(|k| SphPacked {
-            x: pt.x[k],
-            v: pt.v[k],
-            m: pt.m[k],
-            inv_h: T::one() / pt.h[k],
-            rho: pt.rho[k],
-            c: pt.c[k],
-            p_term: pt.p[k] / (pt.rho[k] * pt.rho[k]) * ws.inv_omega[k],
-            balsara: if balsara { ws.balsara[k] } else { T::one() },
-        }));
+        ws.packed
+            .par_extend((0..pt.len()).into_par_iter().map(|k| SphPacked {
+                x: pt.x[k],
+                v: pt.v[k],
+                m: pt.m[k],
+                inv_h: T::one() / pt.h[k],
+                rho: pt.rho[k],
+                c: pt.c[k],
+                p_term: pt.p[k] / (pt.rho[k] * pt.rho[k]) * ws.inv_omega[k],
+                balsara: if balsara { ws.balsara[k] } else { T::one() },
+            }));
         let pk = &ws.packed;
         out.a
             .par_iter_mut()
