@@ -572,7 +572,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             self.sort_by_cell();
         }
         let saved = self.saved.get_or_insert_with(|| self.particles.clone());
-        copy_state(saved, &self.particles);
+        saved.copy_from(&self.particles);
         let result = match self.scheme.integrator() {
             Integrator::I02 => self.try_step(t_end),
             Integrator::Kdk => self.try_step_kdk(t_end),
@@ -591,7 +591,7 @@ impl<T: Real, const D: usize, S: ForceScheme<T, D>> Simulation<T, D, S> {
             }
             Err(e) => {
                 if let Some(s) = &self.saved {
-                    copy_state(&mut self.particles, s);
+                    self.particles.copy_from(s);
                 }
                 self.evaluated = false;
                 Err(e.at(step, time))
@@ -812,42 +812,6 @@ fn admit<T: Real, const D: usize>(
         particles.v[i] = v;
     }
     Ok(())
-}
-
-/// Copies the state `from` into `to`, reusing `to`'s arrays, each copied in parallel chunks.
-fn copy_state<T: Real, const D: usize>(to: &mut Particles<T, D>, from: &Particles<T, D>) {
-    fn copy<V: Copy + Send + Sync>(to: &mut Vec<V>, from: &[V]) {
-        if to.len() != from.len() {
-            to.clear();
-            to.extend_from_slice(from);
-            return;
-        }
-        const CHUNK: usize = 1 << 12;
-        to.par_chunks_mut(CHUNK)
-            .zip(from.par_chunks(CHUNK))
-            .for_each(|(t, f)| t.copy_from_slice(f));
-    }
-    // Destructured, so that a new field cannot be left out.
-    let Particles {
-        x,
-        v,
-        m,
-        u,
-        h,
-        rho,
-        p,
-        c,
-        tag,
-    } = from;
-    copy(&mut to.x, x);
-    copy(&mut to.v, v);
-    copy(&mut to.m, m);
-    copy(&mut to.u, u);
-    copy(&mut to.h, h);
-    copy(&mut to.rho, rho);
-    copy(&mut to.p, p);
-    copy(&mut to.c, c);
-    copy(&mut to.tag, tag);
 }
 
 fn finite<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {

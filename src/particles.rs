@@ -1,6 +1,7 @@
 //! Structure-of-arrays particle storage with validated construction.
 
 use nalgebra::SVector;
+use rayon::prelude::*;
 
 use crate::error::{Error, Quantity, Result};
 use crate::real::Real;
@@ -153,15 +154,64 @@ impl<T: Real, const D: usize> Particles<T, D> {
 
     /// Reorders every array by `order` (new index k holds old particle `order[k]`).
     pub fn permute(&mut self, order: &[u32]) {
-        apply(&mut self.x, order);
-        apply(&mut self.v, order);
-        apply(&mut self.m, order);
-        apply(&mut self.u, order);
-        apply(&mut self.h, order);
-        apply(&mut self.rho, order);
-        apply(&mut self.p, order);
-        apply(&mut self.c, order);
-        apply(&mut self.tag, order);
+        // Destructured, so that a new field cannot be left out.
+        let Particles {
+            x,
+            v,
+            m,
+            u,
+            h,
+            rho,
+            p,
+            c,
+            tag,
+        } = self;
+        apply(x, order);
+        apply(v, order);
+        apply(m, order);
+        apply(u, order);
+        apply(h, order);
+        apply(rho, order);
+        apply(p, order);
+        apply(c, order);
+        apply(tag, order);
+    }
+
+    /// Copies `from` into `self`, reusing `self`'s arrays (each copied in parallel chunks of
+    /// 4 096 entries), where `clone_from` of the derived `Clone` would allocate a fresh copy.
+    pub fn copy_from(&mut self, from: &Self) {
+        fn copy<V: Copy + Send + Sync>(to: &mut Vec<V>, from: &[V]) {
+            if to.len() != from.len() {
+                to.clear();
+                to.extend_from_slice(from);
+                return;
+            }
+            const CHUNK: usize = 1 << 12;
+            to.par_chunks_mut(CHUNK)
+                .zip(from.par_chunks(CHUNK))
+                .for_each(|(t, f)| t.copy_from_slice(f));
+        }
+        // Destructured, so that a new field cannot be left out.
+        let Particles {
+            x,
+            v,
+            m,
+            u,
+            h,
+            rho,
+            p,
+            c,
+            tag,
+        } = from;
+        copy(&mut self.x, x);
+        copy(&mut self.v, v);
+        copy(&mut self.m, m);
+        copy(&mut self.u, u);
+        copy(&mut self.h, h);
+        copy(&mut self.rho, rho);
+        copy(&mut self.p, p);
+        copy(&mut self.c, c);
+        copy(&mut self.tag, tag);
     }
 
     /// Converts to another precision (for f32/f64 comparisons).
@@ -190,4 +240,58 @@ impl<T: Real, const D: usize> Particles<T, D> {
 pub fn apply<V: Copy>(v: &mut Vec<V>, order: &[u32]) {
     let new: Vec<V> = order.iter().map(|&k| v[k as usize]).collect();
     *v = new;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// A set of `n` particles in which every quantity of particle k is a distinct function of
+    /// `k + offset`, so that a value out of place in any array is seen.
+    fn numbered(n: usize, offset: f64) -> Particles<f64, 2> {
+        let f = |k: usize, s: f64| (k as f64 + offset) * s + 1.0;
+        Particles {
+            x: (0..n).map(|k| Vector2::new(f(k, 1.0), f(k, 2.0))).collect(),
+            v: (0..n).map(|k| Vector2::new(f(k, 3.0), f(k, 4.0))).collect(),
+            m: (0..n).map(|k| f(k, 5.0)).collect(),
+            u: (0..n).map(|k| f(k, 6.0)).collect(),
+            h: (0..n).map(|k| f(k, 7.0)).collect(),
+            rho: (0..n).map(|k| f(k, 8.0)).collect(),
+            p: (0..n).map(|k| f(k, 9.0)).collect(),
+            c: (0..n).map(|k| f(k, 10.0)).collect(),
+            tag: (0..n).map(|k| (k as u32) ^ 0x5a5a).collect(),
+        }
+    }
+
+    #[test]
+    fn copy_from_reproduces_every_array() {
+        // 10 000 particles span three chunks, the last one partial.
+        let from = numbered(10_000, 0.0);
+        for (len, offset) in [(10_000, 0.5), (3, 0.5), (0, 0.0)] {
+            let mut to = numbered(len, offset);
+            to.copy_from(&from);
+            assert_eq!(to, from, "copy into a set of {len} particles");
+        }
+    }
+
+    #[test]
+    fn permute_moves_every_array_together() {
+        let n = 1_000;
+        let old = numbered(n, 0.0);
+        let order: Vec<u32> = (0..n as u32).map(|k| (k * 367) % n as u32).collect();
+        let mut new = old.clone();
+        new.permute(&order);
+        for (k, &o) in order.iter().enumerate() {
+            let o = o as usize;
+            assert_eq!(
+                (new.x[k], new.v[k], new.m[k], new.u[k], new.h[k]),
+                (old.x[o], old.v[o], old.m[o], old.u[o], old.h[o])
+            );
+            assert_eq!(
+                (new.rho[k], new.p[k], new.c[k], new.tag[k]),
+                (old.rho[o], old.p[o], old.c[o], old.tag[o])
+            );
+        }
+    }
 }
