@@ -22,6 +22,13 @@ use super::Kernel;
 use crate::Real;
 use std::f64::consts::FRAC_1_PI;
 
+/// `value` for q < 2 and 0 for q ≥ 2 (a NaN q keeps its NaN): a select, not an early return,
+/// so that a loop over lanes of these functions is straight-line code.
+#[inline(always)]
+fn outside_zero<T: Real>(q: T, value: T) -> T {
+    if q >= T::c(2.0) { T::zero() } else { value }
+}
+
 /// Wendland C² kernel, support 2h; 1-D: (1−q/2)³(1+3q/2), 2/3-D: (1−q/2)⁴(1+2q).
 /// See the module documentation for σ_D and derivatives.
 #[derive(Clone, Copy, Debug, Default)]
@@ -52,42 +59,40 @@ impl<T: Real> Kernel<T> for WendlandC2 {
     }
     #[inline]
     fn f(&self, q: T, dim: usize) -> T {
-        if q >= T::c(2.0) {
-            return T::zero();
-        }
         let u = T::one() - T::c(0.5) * q; // 1 − x
         let u2 = u * u;
-        if dim == 1 {
-            u2 * u * (T::one() + T::c(1.5) * q)
-        } else {
-            u2 * u2 * (T::one() + T::c(2.0) * q)
-        }
+        outside_zero(
+            q,
+            if dim == 1 {
+                u2 * u * (T::one() + T::c(1.5) * q)
+            } else {
+                u2 * u2 * (T::one() + T::c(2.0) * q)
+            },
+        )
     }
     #[inline]
     fn df(&self, q: T, dim: usize) -> T {
-        if q >= T::c(2.0) {
-            return T::zero();
-        }
         let u = T::one() - T::c(0.5) * q;
-        if dim == 1 {
-            T::c(-3.0) * q * u * u
-        } else {
-            T::c(-5.0) * q * u * u * u
-        }
+        outside_zero(
+            q,
+            if dim == 1 {
+                T::c(-3.0) * q * u * u
+            } else {
+                T::c(-5.0) * q * u * u * u
+            },
+        )
     }
     #[inline]
     fn f_df(&self, q: T, dim: usize) -> (T, T) {
-        if q >= T::c(2.0) {
-            return (T::zero(), T::zero());
-        }
         let u = T::one() - T::c(0.5) * q;
         let u2 = u * u;
-        if dim == 1 {
+        let (f, df) = if dim == 1 {
             (u2 * u * (T::one() + T::c(1.5) * q), T::c(-3.0) * q * u2)
         } else {
             let u3 = u2 * u;
             (u3 * u * (T::one() + T::c(2.0) * q), T::c(-5.0) * q * u3)
-        }
+        };
+        (outside_zero(q, f), outside_zero(q, df))
     }
 }
 
@@ -115,33 +120,31 @@ impl<T: Real> Kernel<T> for WendlandC4 {
     }
     #[inline]
     fn df(&self, q: T, dim: usize) -> T {
-        if q >= T::c(2.0) {
-            return T::zero();
-        }
         let u = T::one() - T::c(0.5) * q;
         let u2 = u * u;
         let u4 = u2 * u2;
-        if dim == 1 {
-            T::c(-3.5) * q * u4 * (T::one() + T::c(2.0) * q)
-        } else {
-            T::c(-14.0 / 3.0) * q * u4 * u * (T::one() + T::c(2.5) * q)
-        }
+        outside_zero(
+            q,
+            if dim == 1 {
+                T::c(-3.5) * q * u4 * (T::one() + T::c(2.0) * q)
+            } else {
+                T::c(-14.0 / 3.0) * q * u4 * u * (T::one() + T::c(2.5) * q)
+            },
+        )
     }
     #[inline]
     fn f_df(&self, q: T, dim: usize) -> (T, T) {
-        if q >= T::c(2.0) {
-            return (T::zero(), T::zero());
-        }
         let u = T::one() - T::c(0.5) * q;
         let u2 = u * u;
         let u4 = u2 * u2;
-        if dim == 1 {
+        let (f, df) = if dim == 1 {
             let f = u4 * u * (T::one() + q * (T::c(2.5) + T::c(2.0) * q));
             (f, T::c(-3.5) * q * u4 * (T::one() + T::c(2.0) * q))
         } else {
             let u5 = u4 * u;
             let f = u5 * u * (T::one() + q * (T::c(3.0) + T::c(35.0 / 12.0) * q));
             (f, T::c(-14.0 / 3.0) * q * u5 * (T::one() + T::c(2.5) * q))
-        }
+        };
+        (outside_zero(q, f), outside_zero(q, df))
     }
 }
